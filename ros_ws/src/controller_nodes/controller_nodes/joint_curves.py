@@ -24,6 +24,7 @@ import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import chain
 
 import numpy as np
 from scipy.optimize import linprog
@@ -32,6 +33,7 @@ from controller_nodes.errors import ParameterError
 from controller_nodes.references import Reference
 
 ORDER = 4  # quartic (Eq. 28)
+_QUARTIC = ORDER + 1  # coefficients of one quartic piece
 TIME_TOLERANCE_S = 1e-12  # breakpoints closer than this are the same instant
 
 
@@ -159,6 +161,13 @@ class PiecewiseQuartic:
         if t >= self._t_end:
             return self._last
         d0, d1, d2, d3 = self._ders[bisect.bisect_right(self._starts, t) - 1]
+        if len(d0) == _QUARTIC:  # Horner unrolled: the same operations in the same order as _horner
+            a0, a1, a2, a3, a4 = d0
+            b0, b1, b2, b3 = d1
+            c0, c1, c2 = d2
+            e0, e1 = d3
+            return ((((a0 * t + a1) * t + a2) * t + a3) * t + a4, ((b0 * t + b1) * t + b2) * t + b3,
+                    (c0 * t + c1) * t + c2, e0 * t + e1)
         return (_horner(d0, t), _horner(d1, t), _horner(d2, t), _horner(d3, t))
 
     def jumps(self, order: int = 0) -> list[float]:
@@ -186,5 +195,4 @@ class JointCurves(Reference):
 
     def derivatives(self, t: float) -> tuple[float, ...]:  # type: ignore[override]
         """[y1..yN, y1'..yN', y1''..yN'', y1'''..yN'''] at ``t`` (s)."""
-        per_joint = [c.derivatives(t) for c in self.curves]
-        return tuple(d[k] for k in range(4) for d in per_joint)
+        return tuple(chain.from_iterable(zip(*[c.derivatives(t) for c in self.curves], strict=True)))

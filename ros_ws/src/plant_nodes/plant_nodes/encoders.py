@@ -58,6 +58,9 @@ class JointEncoders:
         """Readings of the state vector or truth mapping ``truth``; ``t`` (s) is accepted for the sensor protocol."""
         if isinstance(truth, Mapping):
             values = [float(truth[n]) for n in self.names]
-        else:
-            values = [float(v) for v in np.asarray(truth, dtype=float)[:len(self.names)]]
-        return {n: self.quantise(v) for n, v in zip(self.names, values, strict=True)}
+        else:  # tolist() gives Python floats in one call: the 1 kHz loop's path
+            values = np.asarray(truth, dtype=float)[:len(self.names)].tolist()
+        step = self._step
+        if step == 0.0:
+            return dict(zip(self.names, values, strict=True))
+        return {n: round(v / step) * step for n, v in zip(self.names, values, strict=True)}

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
     from plant_nodes.models.hust import HustParams
 
 _MAX_BITS = 24
+_HUST_STATE_CHANNELS = np.array([0, 2, 3])  # x, p1, p2 of the hust state [x, v, p1, p2, w]
 
 
 @dataclass(frozen=True)
@@ -87,33 +88,42 @@ class HustSensorParams:
 
 
 class AnalogSensors:
-    """A bank of analog channels sampled together; vectorised over channels."""
+    """A bank of analog channels sampled together; vectorised over channels.
+
+    ``gauge`` (one value per channel, default 0) is the reference a channel measures against: the
+    chain sees ``value - gauge`` and the reading is returned plus ``gauge`` (a gauge pressure sensor
+    read back as an absolute pressure).
+    """
 
     def __init__(self, channels: Sequence[ChannelParams], *, calibration_error: bool, noise: bool,
-                 rng: np.random.Generator) -> None:
+                 rng: np.random.Generator, gauge: Sequence[float] | None = None) -> None:
         """Build the bank; calibration errors are drawn here from ``rng``, noise later at each sample."""
         for i, channel in enumerate(channels):
             channel.validate(f"channel {i}")
         def col(name: str) -> np.ndarray:
             return np.array([getattr(c, name) for c in channels], dtype=float)
 
-        self._low, self._high = col("range_low"), col("range_high")
-        self._out_low = col("output_low")
-        self._volts_per_unit = (col("output_high") - self._out_low) / (self._high - self._low)
-        self._adc_low = col("adc_low")
-        self._lsb = (col("adc_high") - self._adc_low) / 2.0 ** col("adc_bits")
-        self._top_code = 2.0 ** col("adc_bits") - 1.0
+        n = len(channels)
+        low, high = col("range_low"), col("range_high")
+        out_low = col("output_low")
+        adc_low = col("adc_low")
         self._noise_std = col("noise_std") if noise else None
-        self._no_noise = np.zeros(len(channels))
+        self._no_noise = np.zeros(n)
         self._rng = rng
-        full_scale = self._high - self._low
+        full_scale = high - low
         if calibration_error:
             accuracy = col("accuracy")
-            self.offset = accuracy * full_scale * (rng.random(len(channels)) - 0.5)
-            self.gain_error = accuracy * (rng.random(len(channels)) - 0.5)
+            self.offset = accuracy * full_scale * (rng.random(n) - 0.5)
+            self.gain_error = accuracy * (rng.random(n) - 0.5)
         else:
-            self.offset = np.zeros(len(channels))
-            self.gain_error = np.zeros(len(channels))
+            self.offset = np.zeros(n)
+            self.gain_error = np.zeros(n)
+        reference = np.zeros(n) if gauge is None else np.array(gauge, dtype=float).reshape(n)
+        # one table, a row per constant, so the compiled chain takes four arguments, not twelve
+        self._table = np.ascontiguousarray(np.stack([
+            self.offset, self.gain_error, low, high, out_low, (col("output_high") - out_low) / full_scale,
+            adc_low, (col("adc_high") - adc_low) / 2.0 ** col("adc_bits"), 2.0 ** col("adc_bits") - 1.0,
+            reference]))
 
     def measure(self, values: np.ndarray) -> np.ndarray:
         """Readings for the true ``values`` (one per channel, in the quantities' units)."""
@@ -121,22 +131,24 @@ class AnalogSensors:
         if self._noise_std is not None:
             noise = self._noise_std * self._rng.standard_normal(len(noise))
         out = np.empty(len(noise))
-        _measure(np.asarray(values, dtype=float), noise, self.offset, self.gain_error, self._low, self._high,
-                 self._out_low, self._volts_per_unit, self._adc_low, self._lsb, self._top_code, out)
+        _measure(np.asarray(values, dtype=float), noise, self._table, out)
         return out
 
 
+_OFFSET, _GAIN, _LOW, _HIGH, _OUT_LOW, _VOLTS_PER_UNIT, _ADC_LOW, _LSB, _TOP, _GAUGE = range(10)
+
+
 @njit(cache=True)
-def _measure(values: np.ndarray, noise: np.ndarray, offset: np.ndarray, gain: np.ndarray, low: np.ndarray,
-             high: np.ndarray, out_low: np.ndarray, volts_per_unit: np.ndarray, adc_low: np.ndarray,
-             lsb: np.ndarray, top: np.ndarray, out: np.ndarray) -> None:
-    """The chain of the module docstring, channel by channel, into ``out``."""
+def _measure(values: np.ndarray, noise: np.ndarray, table: np.ndarray, out: np.ndarray) -> None:
+    """The chain of the module docstring, channel by channel, into ``out`` (``table``: AnalogSensors')."""
     for i in range(values.shape[0]):
-        sensed = values[i] + offset[i] + gain[i] * (values[i] - low[i]) + noise[i]
-        sensed = min(max(sensed, low[i]), high[i])
-        volts = out_low[i] + (sensed - low[i]) * volts_per_unit[i]
-        code = min(max(np.rint((volts - adc_low[i]) / lsb[i]), 0.0), top[i])
-        out[i] = low[i] + (adc_low[i] + code * lsb[i] - out_low[i]) / volts_per_unit[i]
+        low, vpu, adc_low, lsb = table[_LOW, i], table[_VOLTS_PER_UNIT, i], table[_ADC_LOW, i], table[_LSB, i]
+        value = values[i] - table[_GAUGE, i]
+        sensed = value + table[_OFFSET, i] + table[_GAIN, i] * (value - low) + noise[i]
+        sensed = min(max(sensed, low), table[_HIGH, i])
+        volts = table[_OUT_LOW, i] + (sensed - low) * vpu
+        code = min(max(np.rint((volts - adc_low) / lsb), 0.0), table[_TOP, i])
+        out[i] = low + (adc_low + code * lsb - table[_OUT_LOW, i]) / vpu + table[_GAUGE, i]
 
 
 class HustSensors:
@@ -158,8 +170,7 @@ class HustSensors:
         self._rng = np.random.default_rng(params.seed) if rng is None else rng
         self._bank = AnalogSensors((params.position, params.pressure, params.pressure),
                                    calibration_error=params.calibration_error, noise=params.noise,
-                                   rng=self._rng)
-        self._gauge = np.array([0.0, self._patm, self._patm])
+                                   rng=self._rng, gauge=(0.0, self._patm, self._patm))
 
     @classmethod
     def from_params(cls, params: HustParams, *, rng: np.random.Generator | None = None) -> HustSensors:
@@ -174,10 +185,8 @@ class HustSensors:
         if isinstance(truth, Mapping):
             values = np.array([truth["position"], truth["p1"], truth["p2"]], dtype=float)
         else:
-            state = np.asarray(truth, dtype=float)
-            values = np.array([state[0], state[2], state[3]])
-        readings = self._bank.measure(values - self._gauge) + self._gauge
-        return {name: float(r) for name, r in zip(self.NAMES, readings, strict=True)}
+            values = np.asarray(truth, dtype=float)[_HUST_STATE_CHANNELS]
+        return dict(zip(self.NAMES, self._bank.measure(values).tolist(), strict=True))
 
 
 @dataclass(frozen=True)
@@ -223,8 +232,8 @@ class ZjuSensors:
         self._rng = np.random.default_rng(params.seed) if rng is None else rng
         self._bank = AnalogSensors((params.position, params.velocity, params.pressure, params.pressure,
                                     params.pressure), calibration_error=params.calibration_error,
-                                   noise=params.noise, rng=self._rng)
-        self._gauge = np.array([0.0, 0.0, self._patm, self._patm, self._patm])
+                                   noise=params.noise, rng=self._rng,
+                                   gauge=(0.0, 0.0, self._patm, self._patm, self._patm))
 
     def sample(self, truth: np.ndarray | Mapping[str, Any], t: float | None = None) -> dict[str, float]:
         """Readings {position [m], velocity [m/s], pa, pb, ps [Pa abs]} of truth() or a state [x, v, pa, pb, z].
@@ -240,5 +249,4 @@ class ZjuSensors:
         p = self.params
         if t is not None and p.position_fault_step != 0.0 and p.position_fault_start <= t < p.position_fault_end:
             values[0] += p.position_fault_step
-        readings = self._bank.measure(values - self._gauge) + self._gauge
-        return {name: float(r) for name, r in zip(self.NAMES, readings, strict=True)}
+        return dict(zip(self.NAMES, self._bank.measure(values).tolist(), strict=True))

@@ -235,6 +235,7 @@ class TwoLinkModel:
         self._y = np.zeros(4)
         self._work = np.zeros((5, 4))
         self._tau_max = params.actuator.torque_max
+        self._substep_h, self._substeps = 0.0, 1
         self._t = 0.0
         self.reset()
 
@@ -251,10 +252,13 @@ class TwoLinkModel:
     def clamp(self, u: np.ndarray) -> tuple[float, float]:
         """The torques [N m] the drives apply for the command ``u``: clamped to +/- torque_max."""
         u = np.asarray(u, dtype=float)
-        if u.shape != (2,) or not (math.isfinite(u[0]) and math.isfinite(u[1])):
+        if u.shape != (2,):
             raise CommandError(f"torque command must be 2 finite values [tau1, tau2] (N m), got {u!r}")
-        return (min(max(float(u[0]), -self._tau_max[0]), self._tau_max[0]),
-                min(max(float(u[1]), -self._tau_max[1]), self._tau_max[1]))
+        tau1, tau2 = u.tolist()  # Python floats in one call: numpy scalars cost 0.1 us per operation
+        if not (math.isfinite(tau1) and math.isfinite(tau2)):
+            raise CommandError(f"torque command must be 2 finite values [tau1, tau2] (N m), got {u!r}")
+        lim1, lim2 = self._tau_max
+        return min(max(tau1, -lim1), lim1), min(max(tau2, -lim2), lim2)
 
     def step(self, u: np.ndarray, h: float) -> np.ndarray:
         """Advance by ``h`` (s) with the torques ``u`` = [tau1, tau2] (N m) held; returns the applied torques.
@@ -265,7 +269,9 @@ class TwoLinkModel:
         tau1, tau2 = self.clamp(u)
         if not (h > 0.0 and math.isfinite(h)):
             raise CommandError(f"step h = {h!r} s must be positive and finite")
-        n = max(1, math.ceil(h / self.params.integrator.max_substep - 1e-9))
+        if h != self._substep_h:  # the sub-step count of the last h, kept: a loop steps one h
+            self._substep_h, self._substeps = h, max(1, math.ceil(h / self.params.integrator.max_substep - 1e-9))
+        n = self._substeps
         before = self._y.copy()
         if not _advance(self._y, self._t, tau1, tau2, h / n, n, self._prm, self._work):
             bad = self._y.copy()

@@ -246,8 +246,9 @@ class JointRates:
             return y[n:2 * n]
         if self._filters is not None:
             return [f.step(q) for f, q in zip(self._filters, y[:n], strict=True)]
-        rates = [(q - q0) / self._h for q, q0 in zip(y[:n], self._last, strict=True)]
-        self._last = list(y[:n])
+        angles, h = y[:n], self._h  # the slice is a new list: it becomes the next step's _last as it is
+        rates = [(q - q0) / h for q, q0 in zip(angles, self._last, strict=True)]
+        self._last = angles
         return rates
 
 
