@@ -106,19 +106,26 @@ def bare_round_trip(count: int, env: dict[str, str]) -> dict[str, float]:
             time.sleep(0.01)
         time.sleep(0.3)
         times = []
-        for k in range(count + count // 10):  # the first tenth warms up
+        warm_up = count // 10
+        for k in range(count + warm_up):  # the first tenth warms up
+            if k == warm_up:
+                cpu_before = (time.process_time(), cpu_seconds(child.pid))
             started = time.perf_counter_ns()
             ping.publish(clock_message(k))
             while received[0] <= k:
                 node.spin_some(1.0)
             times.append((time.perf_counter_ns() - started) / 1e3)
+        cpu_us = (time.process_time() - cpu_before[0] + (cpu_seconds(child.pid) or 0.0) - (cpu_before[1] or 0.0)) * 1e6
         node.destroy_node()
     finally:
         child.terminate()
         child.wait(timeout=10)
     times = sorted(times[count // 10:])
     return {"p10_us": times[len(times) // 10], "p50_us": statistics.median(times),
-            "p90_us": times[9 * len(times) // 10], "count": len(times)}
+            "p90_us": times[9 * len(times) // 10], "count": len(times),
+            # both processes' CPU per message (two messages per round trip; this process's clock counts
+            # all its threads): what one delivery of the graph costs the machine, send and receive
+            "cpu_per_delivery_us": cpu_us / (2 * len(times))}
 
 
 def cpu_seconds(pid: int) -> float | None:
@@ -245,6 +252,9 @@ def main() -> None:
               f"whole run with start-up {topics['run_wall_s']:.2f} s)")  # type: ignore[index]
         print(f"bare round trip:     p50 {rtt['p50_us']:.0f} us (before {rtt['before']['p50_us']:.0f}, after "  # type: ignore[index]
               f"{rtt['after']['p50_us']:.0f}); one lock-step step = {run['step_over_round_trip']:.1f} round trips")
+        per_delivery = [rtt[when]["cpu_per_delivery_us"] for when in ("before", "after")]  # type: ignore[index]
+        print(f"CPU per delivery:    {per_delivery[0]:.0f} / {per_delivery[1]:.0f} us "
+              "(ping-pong before / after, sender and receiver together)")
         print("CPU per step (us):   " + ", ".join(f"{n} {v:.0f}" for n, v in cpu.items())
               + f"  ({cpu['all'] / step_us:.2f} cores busy)")
         print("messages per step:   " + ", ".join(f"{t} {n:.2f}" for t, n in topics["messages_per_step"].items()))  # type: ignore[index]

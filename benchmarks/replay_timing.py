@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from machine import machine_description
+from machine import machine_description, write_figures
 
 from msgs_bridge.bags import open_bag
 from msgs_bridge.domains import pick_free_domain
@@ -169,9 +169,7 @@ def main() -> int:
                 "rate": 1.0, "target_send_error_p99_ms": TARGET_P99_MS, "variants": results,
                 "sleep_floor_stock_10s": floor,
                 "clock_encode_us": encode}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(document, indent=2) + "\n")
-    print(f"wrote {args.out}")
+    write_figures(document, args.out)
     return 0
 
 

@@ -1,0 +1,178 @@
+"""The floor of the realtime benchmark on this machine: a 1 kHz ping to an echo process, nothing else.
+
+``realtime.py`` measures a command's latency from the plant's publication of a sample to the
+controller's command arriving back at the plant. This script measures the same path with nothing in
+it: at each absolute 1 ms deadline this process (the "plant", every thread at SCHED_FIFO 80) publishes
+one ``rosgraph_msgs/Clock`` on the dds backend, an echo process (the "controller", SCHED_FIFO 75; the
+echo of ``lockstep.py``) publishes it straight back, and this process takes the reply on its own
+thread, as the plant's loop takes its command. Per sample it records the timer's wake-up lateness
+(deadline -> publish) and the round trip (publish -> reply taken); a reply is on time when it is taken
+before the next deadline, the realtime benchmark's criterion (a late reply counts as one period in
+the round trip's percentiles, so a p99 of 1 ms says more than 1 % missed). With and without the PM QoS CPU wake-up
+request (``--cpu-wakeup-us``, as in ``realtime.py``). If this floor misses the issue's targets (99.9 %
+on time, p99 below 0.5 ms), no plant or controller code can meet them on this machine.
+
+    python benchmarks/realtime_floor.py [--duration 60] [--cpu-wakeup-us -1 0] [--out FILE.json]
+
+Needs root (or CAP_SYS_NICE and write access to /dev/cpu_dma_latency) for SCHED_FIFO and the request.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from lockstep import CLOCK_TYPE, PING_TOPIC, PONG_TOPIC
+from machine import machine_description, write_figures
+
+from msgs_bridge.conversions import clock_cdr
+from msgs_bridge.simtime import fifo_threads, hold_cpu_wakeup_latency, restore_threads
+
+PERIOD_NS = 1_000_000
+PLANT_PRIORITY, ECHO_PRIORITY = 80, 75  # realtime.py's plant and controller (fifo_all_ctl)
+TARGET_ON_TIME, TARGET_P99_MS = 0.999, 0.5
+DISCOVERY_TIMEOUT_S = 30.0
+DEFAULT_OUT = Path(__file__).resolve().parent / "results" / "realtime_floor.json"
+LOCKSTEP = Path(__file__).resolve().parent / "lockstep.py"
+
+
+def fifo_process(pid: int, priority: int) -> int:
+    """Every thread of process ``pid`` at SCHED_FIFO ``priority``; how many threads."""
+    tasks = os.listdir(f"/proc/{pid}/task")
+    for task in tasks:
+        os.sched_setscheduler(int(task), os.SCHED_FIFO, os.sched_param(priority))
+    return len(tasks)
+
+
+def steal_seconds() -> float:
+    """CPU time the hypervisor took from this guest's vCPUs since boot (s; /proc/stat, all CPUs)."""
+    with open("/proc/stat") as stat:
+        fields = stat.readline().split()
+    return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+
+
+def percentiles_ms(values_ns: np.ndarray) -> dict[str, float]:
+    """p50, p99 and max of ``values_ns`` in ms."""
+    return {"p50_ms": float(np.percentile(values_ns, 50)) / 1e6, "p99_ms": float(np.percentile(values_ns, 99)) / 1e6,
+            "max_ms": float(values_ns.max()) / 1e6}
+
+
+def paced_pings(duration_s: float, env: dict[str, str]) -> dict[str, Any]:
+    """One run: ``duration_s`` of 1 kHz pings to a SCHED_FIFO echo process; the figures."""
+    from msgs_bridge import api as ros
+
+    child = subprocess.Popen([sys.executable, str(LOCKSTEP), "--role", "echo"], env=env, stdout=subprocess.PIPE,
+                             text=True)
+    try:
+        if child.stdout is None or child.stdout.readline().strip() != "ready":
+            raise RuntimeError("realtime floor: the echo process did not start")
+        node = ros.Node(f"realtime_floor_{os.getpid()}_{time.monotonic_ns()}")
+        qos = ros.QoSProfile(depth=100)
+        ping = node.create_publisher(ros.get_message(CLOCK_TYPE), PING_TOPIC, qos)
+        replies = [0]
+        pong = node.create_subscription(ros.get_message(CLOCK_TYPE), PONG_TOPIC,
+                                        lambda _data: replies.__setitem__(0, replies[0] + 1), qos, raw=True)
+        _wait_for_echo(node, ping)
+        taker = node.take_over(pong)  # this thread takes the replies, as the plant's loop takes commands
+        echo_threads = fifo_process(child.pid, ECHO_PRIORITY)
+        previous = fifo_threads(PLANT_PRIORITY, "realtime floor")
+        try:
+            figures = _ping_loop(ping, taker, replies, round(duration_s * 1e9 / PERIOD_NS))
+        finally:
+            restore_threads(previous)
+        node.destroy_node()
+    finally:
+        child.terminate()
+        child.wait(timeout=10)
+    return {**figures, "echo_fifo_threads": echo_threads}
+
+
+def _wait_for_echo(node: Any, ping: Any) -> None:
+    deadline = time.monotonic() + DISCOVERY_TIMEOUT_S
+    while ping.get_subscription_count() < 1 or node.count_publishers(PONG_TOPIC) < 1:
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"realtime floor: the echo process was not discovered within {DISCOVERY_TIMEOUT_S} s")
+        time.sleep(0.01)
+    time.sleep(0.3)  # let the reliable writers' first heartbeats pass
+
+
+def _ping_loop(ping: Any, taker: Any, replies: list[int], n: int) -> dict[str, Any]:
+    """``n`` samples at absolute 1 ms deadlines: wake lateness and round trip per sample (ns)."""
+    wake = np.zeros(n, dtype=np.int64)
+    trip = np.full(n, -1, dtype=np.int64)  # -1: no reply before the next deadline
+    start = time.monotonic_ns() + 10 * PERIOD_NS
+    for k in range(n):
+        deadline = start + k * PERIOD_NS
+        remaining = deadline - time.monotonic_ns()
+        if remaining > 0:
+            time.sleep(remaining / 1e9)
+        sent = time.monotonic_ns()
+        wake[k] = sent - deadline
+        ping.publish(clock_cdr(k))
+        next_deadline = deadline + PERIOD_NS
+        while replies[0] <= k:
+            left = next_deadline - time.monotonic_ns()
+            if left <= 0:
+                break
+            taker.spin_once(left / 1e9)
+        if replies[0] > k:
+            trip[k] = time.monotonic_ns() - sent
+        while replies[0] <= k and time.monotonic_ns() < next_deadline + 100 * PERIOD_NS:
+            taker.spin_once(PERIOD_NS / 1e9)  # a late reply is still taken, so the next one is not matched to it
+    answered = trip[trip >= 0]
+    latency = trip.copy()
+    latency[latency < 0] = PERIOD_NS  # counted at least one period late
+    return {"samples": n, "on_time_share": answered.size / n, "missed": int(n - answered.size),
+            "round_trip": percentiles_ms(latency), "wake_lateness": percentiles_ms(wake),
+            "wake_late_over_0.25_ms": int((wake > PERIOD_NS // 4).sum()),
+            "missed_after_a_late_wake_up": int(((trip < 0) & (wake > 0.5 * PERIOD_NS)).sum())}
+
+
+def main() -> int:
+    """Run each wake-up setting, print and write the JSON result."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0, help="seconds per setting")
+    parser.add_argument("--cpu-wakeup-us", type=int, nargs="+", default=[-1, 0], metavar="US",
+                        help="PM QoS CPU wake-up latency requests to run (-1 = none)")
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    args = parser.parse_args()
+    env = {**os.environ, "MSGS_BRIDGE_BACKEND": "dds", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    os.environ.update(env)
+    from msgs_bridge import api as ros
+
+    ros.init(["realtime_floor"])
+    runs = []
+    for request in args.cpu_wakeup_us:
+        fd = hold_cpu_wakeup_latency(request, "--cpu-wakeup-us") if request >= 0 else None
+        load, steal = os.getloadavg(), steal_seconds()
+        try:
+            run = {"cpu_wakeup_latency_us": request, "load_average_before": load, **paced_pings(args.duration, env)}
+        finally:
+            if fd is not None:
+                os.close(fd)
+        run["steal_s"] = steal_seconds() - steal
+        run["meets_on_time"] = run["on_time_share"] >= TARGET_ON_TIME
+        run["meets_p99"] = run["round_trip"]["p99_ms"] < TARGET_P99_MS
+        runs.append(run)
+        trip, wake = run["round_trip"], run["wake_lateness"]
+        print(f"wake-up request {request:>3} us, {args.duration:.0f} s: on time {100 * run['on_time_share']:.2f} %, "
+              f"round trip p50 {trip['p50_ms']:.3f} p99 {trip['p99_ms']:.3f} max {trip['max_ms']:.1f} ms; "
+              f"timer wake-up p50 {wake['p50_ms']:.3f} p99 {wake['p99_ms']:.3f} max {wake['max_ms']:.1f} ms; "
+              f"missed after a late wake-up {run['missed_after_a_late_wake_up']}; steal {run['steal_s']:.2f} s; "
+              f"load {load[0]:.1f}", flush=True)
+    ros.shutdown()
+    result = {"benchmark": "realtime floor: 1 kHz ping to a SCHED_FIFO echo process, dds backend, LOCALHOST",
+              "targets": {"on_time_share": TARGET_ON_TIME, "p99_latency_ms": TARGET_P99_MS},
+              "machine": machine_description(), "duration_s": args.duration, "runs": runs}
+    write_figures(result, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
