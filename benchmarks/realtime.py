@@ -13,7 +13,9 @@ recorder and reference stay normal), or ``fifo_all`` (reference 75 and recorder 
 loop at real-time priority, as a rig deployment would run it). ``--cpu-wakeup-us 0`` also holds a PM
 QoS CPU wake-up latency request of 0 during the run (idle CPUs poll instead of halting, the plant's
 ``cpu_wakeup_latency_us``); each value given is one more run. ``fifo_all_ctl`` is ``fifo_all`` with
-the controller above the reference. The issue asks for 10 minutes; the default here is 60 s.
+the controller above the reference. The issue asks for 10 minutes; the default here is 60 s. After
+each run, ``--floor-seconds`` (default 30) of ``realtime_floor.py``'s bare ping at the rig's period,
+under the same wake-up request: the machine's floor beside the graph's figures.
 
     python benchmarks/realtime.py [--duration 60] [--rigs zju hust] [--setups stock fifo fifo_all fifo_all_ctl]
                                   [--cpu-wakeup-us -1 0]
@@ -23,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import os
 import sys
 import tempfile
@@ -32,7 +33,8 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from machine import machine_description
+from machine import machine_description, write_figures
+from realtime_floor import measure_floor
 
 from controller_nodes.experiment import (
     DRAIN_S,
@@ -119,12 +121,17 @@ def realtime_run(spec: ExperimentSpec, monitor: Prioritiser | None) -> dict[str,
     return metrics
 
 
-def one_run(rig: str, setup: str, duration: float, wakeup_us: int = -1) -> dict[str, Any]:
+def one_run(rig: str, setup: str, duration: float, wakeup_us: int = -1, floor_s: float = 0.0) -> dict[str, Any]:
+    """One realtime run; with ``floor_s`` > 0 the machine's floor (realtime_floor.py) right after it,
+    at the rig's period and under the same wake-up request, so each run has its baseline beside it."""
     controller, reference = RIGS[rig]
     monitor = Prioritiser(PRIORITIES[setup]) if setup in PRIORITIES else None
     request = hold_cpu_wakeup_latency(wakeup_us, "--cpu-wakeup-us") if wakeup_us >= 0 else None
     try:
-        return _run(rig, setup, duration, wakeup_us, controller, reference, monitor)
+        figures = _run(rig, setup, duration, wakeup_us, controller, reference, monitor)
+        if floor_s > 0:
+            figures["floor"] = measure_floor(floor_s, round(figures["period_ms"] * 1e6))
+        return figures
     finally:
         if request is not None:
             os.close(request)
@@ -164,12 +171,15 @@ def main() -> None:
     parser.add_argument("--cpu-wakeup-us", type=int, nargs="+", default=[-1], metavar="US",
                         help="PM QoS CPU wake-up latency held during each run (/dev/cpu_dma_latency, root; "
                              "0 = idle CPUs poll instead of halting, as cyclictest does); -1 = no request")
+    parser.add_argument("--floor-seconds", type=float, default=30.0,
+                        help="after each run, this long a bare ping at the rig's period to a SCHED_FIFO echo "
+                             "process (the machine's floor, realtime_floor.py); 0 = none")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = args.range
     runs = []
     for rig, setup, wakeup_us in itertools.product(args.rigs, args.setups, args.cpu_wakeup_us):
-        run = one_run(rig, setup, args.duration, wakeup_us)
+        run = one_run(rig, setup, args.duration, wakeup_us, args.floor_seconds)
         runs.append(run)
         print(f"{rig:5s} {setup:5s} wake-up request {wakeup_us} us, {run['period_ms']:.2f} ms, {args.duration:g} s: "
               f"on time "
@@ -179,11 +189,14 @@ def main() -> None:
               f"{run['gc_collections']} x, max {run['gc_pause_max_ms']} ms; "
               f"load {run['load_average_before'][0]:.1f}",
               flush=True)
+        if "floor" in run:
+            floor = run["floor"]
+            print(f"      floor at {run['period_ms']:.2f} ms, {args.floor_seconds:g} s, nothing else running: on time "
+                  f"{100 * floor['on_time_share']:.2f} %, round trip p50 {floor['round_trip']['p50_ms']:.3f} "
+                  f"p99 {floor['round_trip']['p99_ms']:.3f} ms", flush=True)
     report = {"benchmark": "realtime", "targets": {"on_time_share": TARGET_ON_TIME, "p99_latency_ms": TARGET_P99_MS},
               "machine": machine_description(), "kernel": os.uname().release, "runs": runs}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(report, indent=2))
-    print(f"written {args.out}")
+    write_figures(report, args.out)
 
 
 if __name__ == "__main__":

@@ -7,10 +7,10 @@ one ``rosgraph_msgs/Clock`` on the dds backend, an echo process (the "controller
 echo of ``lockstep.py``) publishes it straight back, and this process takes the reply on its own
 thread, as the plant's loop takes its command. Per sample it records the timer's wake-up lateness
 (deadline -> publish) and the round trip (publish -> reply taken); a reply is on time when it is taken
-before the next deadline, the realtime benchmark's criterion (a late reply counts as one period in
-the round trip's percentiles, so a p99 of 1 ms says more than 1 % missed). With and without the PM QoS CPU wake-up
-request (``--cpu-wakeup-us``, as in ``realtime.py``). If this floor misses the issue's targets (99.9 %
-on time, p99 below 0.5 ms), no plant or controller code can meet them on this machine.
+before the next deadline, the realtime benchmark's criterion (a late reply is timed too). With and
+without the PM QoS CPU wake-up request (``--cpu-wakeup-us``, as in ``realtime.py``). If this floor
+misses the issue's targets (99.9 % on time, p99 below 0.5 ms), no plant or controller code can meet
+them on this machine.
 
     python benchmarks/realtime_floor.py [--duration 60] [--cpu-wakeup-us -1 0] [--out FILE.json]
 
@@ -38,6 +38,7 @@ PERIOD_NS = 1_000_000
 PLANT_PRIORITY, ECHO_PRIORITY = 80, 75  # realtime.py's plant and controller (fifo_all_ctl)
 TARGET_ON_TIME, TARGET_P99_MS = 0.999, 0.5
 DISCOVERY_TIMEOUT_S = 30.0
+REPLY_WAIT_PERIODS = 100  # a reply not taken within this many periods is given up (realtime.py: the watchdog)
 DEFAULT_OUT = Path(__file__).resolve().parent / "results" / "realtime_floor.json"
 LOCKSTEP = Path(__file__).resolve().parent / "lockstep.py"
 
@@ -63,8 +64,32 @@ def percentiles_ms(values_ns: np.ndarray) -> dict[str, float]:
             "max_ms": float(values_ns.max()) / 1e6}
 
 
-def paced_pings(duration_s: float, env: dict[str, str]) -> dict[str, Any]:
-    """One run: ``duration_s`` of 1 kHz pings to a SCHED_FIFO echo process; the figures."""
+def measure_floor(duration_s: float, period_ns: int = PERIOD_NS) -> dict[str, Any]:
+    """One floor run of ``duration_s`` at ``period_ns`` on a free DDS domain of its own; the figures.
+
+    The middleware is initialised and shut down here, so a benchmark can run the floor next to its
+    own graph (``realtime.py`` does, under the same wake-up request).
+    """
+    from msgs_bridge import api as ros
+    from msgs_bridge.domains import pick_free_domain
+
+    saved = dict(os.environ)
+    try:
+        with pick_free_domain() as lease:
+            os.environ.update({"MSGS_BRIDGE_BACKEND": "dds", **lease.env()})
+            os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+            ros.init(["realtime_floor"])
+            try:
+                return paced_pings(duration_s, dict(os.environ), period_ns)
+            finally:
+                ros.shutdown()
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+def paced_pings(duration_s: float, env: dict[str, str], period_ns: int = PERIOD_NS) -> dict[str, Any]:
+    """One run: ``duration_s`` of pings every ``period_ns`` to a SCHED_FIFO echo process; the figures."""
     from msgs_bridge import api as ros
 
     child = subprocess.Popen([sys.executable, str(LOCKSTEP), "--role", "echo"], env=env, stdout=subprocess.PIPE,
@@ -83,7 +108,7 @@ def paced_pings(duration_s: float, env: dict[str, str]) -> dict[str, Any]:
         echo_threads = fifo_process(child.pid, ECHO_PRIORITY)
         previous = fifo_threads(PLANT_PRIORITY, "realtime floor")
         try:
-            figures = _ping_loop(ping, taker, replies, round(duration_s * 1e9 / PERIOD_NS))
+            figures = _ping_loop(ping, taker, replies, round(duration_s * 1e9 / period_ns), period_ns)
         finally:
             restore_threads(previous)
         node.destroy_node()
@@ -102,36 +127,38 @@ def _wait_for_echo(node: Any, ping: Any) -> None:
     time.sleep(0.3)  # let the reliable writers' first heartbeats pass
 
 
-def _ping_loop(ping: Any, taker: Any, replies: list[int], n: int) -> dict[str, Any]:
-    """``n`` samples at absolute 1 ms deadlines: wake lateness and round trip per sample (ns)."""
+def _ping_loop(ping: Any, taker: Any, replies: list[int], n: int, period_ns: int) -> dict[str, Any]:
+    """``n`` samples at absolute deadlines ``period_ns`` apart: wake lateness and round trip per sample (ns).
+
+    A reply is waited for up to ``REPLY_WAIT_PERIODS`` periods, so a late one is timed (and not
+    matched to the next sample); it is on time if taken before the next deadline.
+    """
     wake = np.zeros(n, dtype=np.int64)
-    trip = np.full(n, -1, dtype=np.int64)  # -1: no reply before the next deadline
-    start = time.monotonic_ns() + 10 * PERIOD_NS
+    trip = np.full(n, -1, dtype=np.int64)  # -1: no reply within REPLY_WAIT_PERIODS
+    on_time = np.zeros(n, dtype=bool)
+    start = time.monotonic_ns() + 10 * period_ns
     for k in range(n):
-        deadline = start + k * PERIOD_NS
+        deadline = start + k * period_ns
         remaining = deadline - time.monotonic_ns()
         if remaining > 0:
             time.sleep(remaining / 1e9)
         sent = time.monotonic_ns()
         wake[k] = sent - deadline
         ping.publish(clock_cdr(k))
-        next_deadline = deadline + PERIOD_NS
-        while replies[0] <= k:
-            left = next_deadline - time.monotonic_ns()
-            if left <= 0:
-                break
-            taker.spin_once(left / 1e9)
+        next_deadline, give_up = deadline + period_ns, sent + REPLY_WAIT_PERIODS * period_ns
+        now = sent
+        while replies[0] <= k and now < give_up:
+            taker.spin_once(max(min(next_deadline, give_up) - now, period_ns // 10) / 1e9)
+            now = time.monotonic_ns()
         if replies[0] > k:
-            trip[k] = time.monotonic_ns() - sent
-        while replies[0] <= k and time.monotonic_ns() < next_deadline + 100 * PERIOD_NS:
-            taker.spin_once(PERIOD_NS / 1e9)  # a late reply is still taken, so the next one is not matched to it
+            trip[k], on_time[k] = now - sent, now <= next_deadline
     answered = trip[trip >= 0]
-    latency = trip.copy()
-    latency[latency < 0] = PERIOD_NS  # counted at least one period late
-    return {"samples": n, "on_time_share": answered.size / n, "missed": int(n - answered.size),
-            "round_trip": percentiles_ms(latency), "wake_lateness": percentiles_ms(wake),
-            "wake_late_over_0.25_ms": int((wake > PERIOD_NS // 4).sum()),
-            "missed_after_a_late_wake_up": int(((trip < 0) & (wake > 0.5 * PERIOD_NS)).sum())}
+    missed = ~on_time
+    return {"samples": n, "on_time_share": float(on_time.mean()), "missed": int(missed.sum()),
+            "unanswered": int(n - answered.size), "round_trip": percentiles_ms(answered),
+            "wake_lateness": percentiles_ms(wake),
+            "wake_late_over_a_quarter_period": int((wake > period_ns // 4).sum()),
+            "missed_after_a_late_wake_up": int((missed & (wake > period_ns // 2)).sum())}
 
 
 def main() -> int:
@@ -142,17 +169,13 @@ def main() -> int:
                         help="PM QoS CPU wake-up latency requests to run (-1 = none)")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = parser.parse_args()
-    env = {**os.environ, "MSGS_BRIDGE_BACKEND": "dds", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    os.environ.update(env)
-    from msgs_bridge import api as ros
-
-    ros.init(["realtime_floor"])
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     runs = []
     for request in args.cpu_wakeup_us:
         fd = hold_cpu_wakeup_latency(request, "--cpu-wakeup-us") if request >= 0 else None
         load, steal = os.getloadavg(), steal_seconds()
         try:
-            run = {"cpu_wakeup_latency_us": request, "load_average_before": load, **paced_pings(args.duration, env)}
+            run = {"cpu_wakeup_latency_us": request, "load_average_before": load, **measure_floor(args.duration)}
         finally:
             if fd is not None:
                 os.close(fd)
@@ -166,7 +189,6 @@ def main() -> int:
               f"timer wake-up p50 {wake['p50_ms']:.3f} p99 {wake['p99_ms']:.3f} max {wake['max_ms']:.1f} ms; "
               f"missed after a late wake-up {run['missed_after_a_late_wake_up']}; steal {run['steal_s']:.2f} s; "
               f"load {load[0]:.1f}", flush=True)
-    ros.shutdown()
     result = {"benchmark": "realtime floor: 1 kHz ping to a SCHED_FIFO echo process, dds backend, LOCALHOST",
               "targets": {"on_time_share": TARGET_ON_TIME, "p99_latency_ms": TARGET_P99_MS},
               "machine": machine_description(), "duration_s": args.duration, "runs": runs}

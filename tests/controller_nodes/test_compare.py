@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +16,7 @@ from controller_nodes.live_compare import LiveCompareSpec, run_live_compare
 from controller_nodes.reference_params import ReferenceParams
 from controller_nodes.reports import write_report
 from controller_nodes.sweep import run_specs
-from msgs_bridge.bags import open_bag
+from msgs_bridge.bags import RUN_METADATA, BagWriter, open_bag
 from msgs_bridge.errors import BagError
 from msgs_bridge.runs import load_run
 from tests.helpers import free_domain
@@ -77,14 +76,29 @@ def test_missing_and_foreign_bags_are_named(runs: dict[str, Path], tmp_path: Pat
         load_record(tmp_path / "junk")
 
 
+def _rechunked(source: Path, target: Path, chunk_size: int) -> Path:
+    """The bag ``source`` written again into ``target`` in chunks of ``chunk_size`` bytes, without its
+    metadata.yaml (as after SIGKILL: the recorder never wrote it); the MCAP file's path.
+
+    A 1 s run's recorder makes one or two chunks, by wall time, so where a cut falls in them depends on
+    the machine's speed; many small chunks make the cut below land inside the recording, always.
+    """
+    bag = open_bag(source)
+    with BagWriter(target, chunk_size=chunk_size) as writer:
+        for info in bag.topics.values():
+            writer.add_topic_info(info)
+        writer.add_metadata(RUN_METADATA, bag.run_metadata or {})
+        for message in bag.messages():
+            writer.write(message.topic, message.log_time_ns, message.data, publish_time_ns=message.publish_time_ns)
+    (target / "metadata.yaml").unlink()
+    return writer.mcap_path
+
+
 def test_a_bag_cut_short_is_compared_up_to_its_last_chunk(runs: dict[str, Path], tmp_path: Path) -> None:
-    bag = tmp_path / "cut"
-    shutil.copytree(runs["mss"] / "bag", bag)
-    (bag / "metadata.yaml").unlink()  # as after SIGKILL: the recorder never wrote it
-    mcap = next(bag.glob("*.mcap"))
+    mcap = _rechunked(runs["mss"] / "bag", tmp_path / "cut", chunk_size=16 * 1024)
     data = mcap.read_bytes()
     mcap.write_bytes(data[: int(len(data) * 0.7)])
-    record = load_record(bag)
+    record = load_record(tmp_path / "cut")
     assert not record.run.complete and not record.metrics["bag_complete"]
     assert 0 < record.metrics["steps"] < load_record(runs["mss"]).metrics["steps"]
 

@@ -40,6 +40,8 @@ if TYPE_CHECKING:
 
 _MAX_BITS = 24
 _HUST_STATE_CHANNELS = np.array([0, 2, 3])  # x, p1, p2 of the hust state [x, v, p1, p2, w]
+# rows of AnalogSensors' table of per-channel constants
+_OFFSET, _GAIN, _LOW, _HIGH, _OUT_LOW, _VOLTS_PER_UNIT, _ADC_LOW, _LSB, _TOP, _GAUGE = range(10)
 
 
 @dataclass(frozen=True)
@@ -124,6 +126,7 @@ class AnalogSensors:
             self.offset, self.gain_error, low, high, out_low, (col("output_high") - out_low) / full_scale,
             adc_low, (col("adc_high") - adc_low) / 2.0 ** col("adc_bits"), 2.0 ** col("adc_bits") - 1.0,
             reference]))
+        self.offset, self.gain_error = self._table[_OFFSET], self._table[_GAIN]  # views: the chain reads these
 
     def measure(self, values: np.ndarray) -> np.ndarray:
         """Readings for the true ``values`` (one per channel, in the quantities' units)."""
@@ -133,9 +136,6 @@ class AnalogSensors:
         out = np.empty(len(noise))
         _measure(np.asarray(values, dtype=float), noise, self._table, out)
         return out
-
-
-_OFFSET, _GAIN, _LOW, _HIGH, _OUT_LOW, _VOLTS_PER_UNIT, _ADC_LOW, _LSB, _TOP, _GAUGE = range(10)
 
 
 @njit(cache=True)
