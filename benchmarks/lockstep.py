@@ -105,22 +105,24 @@ def bare_round_trip(count: int, env: dict[str, str]) -> dict[str, float]:
                 raise RuntimeError("ping-pong: the echo process was not discovered within 30 s")
             time.sleep(0.01)
         time.sleep(0.3)
-        times = []
-        warm_up = count // 10
-        for k in range(count + warm_up):  # the first tenth warms up
-            if k == warm_up:
-                cpu_before = (time.process_time(), cpu_seconds(child.pid))
+
+        def round_trip_us(k: int) -> float:
             started = time.perf_counter_ns()
             ping.publish(clock_message(k))
             while received[0] <= k:
                 node.spin_some(1.0)
-            times.append((time.perf_counter_ns() - started) / 1e3)
-        cpu_us = (time.process_time() - cpu_before[0] + (cpu_seconds(child.pid) or 0.0) - (cpu_before[1] or 0.0)) * 1e6
+            return (time.perf_counter_ns() - started) / 1e3
+
+        warm_up = count // 10
+        for k in range(warm_up):
+            round_trip_us(k)
+        cpu_before = time.process_time() + (cpu_seconds(child.pid) or 0.0)
+        times = sorted(round_trip_us(k) for k in range(warm_up, warm_up + count))
+        cpu_us = (time.process_time() + (cpu_seconds(child.pid) or 0.0) - cpu_before) * 1e6
         node.destroy_node()
     finally:
         child.terminate()
         child.wait(timeout=10)
-    times = sorted(times[count // 10:])
     return {"p10_us": times[len(times) // 10], "p50_us": statistics.median(times),
             "p90_us": times[9 * len(times) // 10], "count": len(times),
             # both processes' CPU per message (two messages per round trip; this process's clock counts

@@ -43,14 +43,6 @@ DEFAULT_OUT = Path(__file__).resolve().parent / "results" / "realtime_floor.json
 LOCKSTEP = Path(__file__).resolve().parent / "lockstep.py"
 
 
-def fifo_process(pid: int, priority: int) -> int:
-    """Every thread of process ``pid`` at SCHED_FIFO ``priority``; how many threads."""
-    tasks = os.listdir(f"/proc/{pid}/task")
-    for task in tasks:
-        os.sched_setscheduler(int(task), os.SCHED_FIFO, os.sched_param(priority))
-    return len(tasks)
-
-
 def steal_seconds() -> float:
     """CPU time the hypervisor took from this guest's vCPUs since boot (s; /proc/stat, all CPUs)."""
     with open("/proc/stat") as stat:
@@ -105,7 +97,7 @@ def paced_pings(duration_s: float, env: dict[str, str], period_ns: int = PERIOD_
                                         lambda _data: replies.__setitem__(0, replies[0] + 1), qos, raw=True)
         _wait_for_echo(node, ping)
         taker = node.take_over(pong)  # this thread takes the replies, as the plant's loop takes commands
-        echo_threads = fifo_process(child.pid, ECHO_PRIORITY)
+        echo_threads = len(fifo_threads(ECHO_PRIORITY, "realtime floor echo", pid=child.pid))
         previous = fifo_threads(PLANT_PRIORITY, "realtime floor")
         try:
             figures = _ping_loop(ping, taker, replies, round(duration_s * 1e9 / period_ns), period_ns)

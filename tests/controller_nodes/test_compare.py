@@ -16,7 +16,7 @@ from controller_nodes.live_compare import LiveCompareSpec, run_live_compare
 from controller_nodes.reference_params import ReferenceParams
 from controller_nodes.reports import write_report
 from controller_nodes.sweep import run_specs
-from msgs_bridge.bags import RUN_METADATA, BagWriter, open_bag
+from msgs_bridge.bags import copy_bag, open_bag
 from msgs_bridge.errors import BagError
 from msgs_bridge.runs import load_run
 from tests.helpers import free_domain
@@ -83,15 +83,9 @@ def _rechunked(source: Path, target: Path, chunk_size: int) -> Path:
     A 1 s run's recorder makes one or two chunks, by wall time, so where a cut falls in them depends on
     the machine's speed; many small chunks make the cut below land inside the recording, always.
     """
-    bag = open_bag(source)
-    with BagWriter(target, chunk_size=chunk_size) as writer:
-        for info in bag.topics.values():
-            writer.add_topic_info(info)
-        writer.add_metadata(RUN_METADATA, bag.run_metadata or {})
-        for message in bag.messages():
-            writer.write(message.topic, message.log_time_ns, message.data, publish_time_ns=message.publish_time_ns)
+    mcap = copy_bag(open_bag(source), target, chunk_size=chunk_size)
     (target / "metadata.yaml").unlink()
-    return writer.mcap_path
+    return mcap
 
 
 def test_a_bag_cut_short_is_compared_up_to_its_last_chunk(runs: dict[str, Path], tmp_path: Path) -> None:

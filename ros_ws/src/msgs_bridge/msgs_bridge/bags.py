@@ -59,6 +59,7 @@ from msgs_bridge.errors import BagError, MessageTypeError
 VERSION = 9
 ROS_DISTRO = "jazzy"
 NO_TIME = 2**63 - 1
+DEFAULT_CHUNK_SIZE = 768 * 1024  # bytes at which a chunk is flushed early, as rosbag2's mcap writer
 """Starting time rosbag2 writes for a bag without messages (ns)."""
 INFINITE = {"sec": 9223372036, "nsec": 854775807}
 """An infinite QoS duration as rosbag2 writes it (``RMW_DURATION_INFINITE``)."""
@@ -178,7 +179,7 @@ class BagWriter:
         *,
         typestore: Typestore | None = None,
         flush_period_s: float = 0.5,
-        chunk_size: int = 768 * 1024,
+        chunk_size: int = DEFAULT_CHUNK_SIZE,
         compression: Literal["zstd", "lz4", ""] = "zstd",
     ) -> None:
         self.path = Path(path)
@@ -640,11 +641,10 @@ def _parse_qos(channel: Channel) -> tuple[QosDict, ...]:
     return tuple(QosDict(**q) for q in dump_qos_v9(parsed))  # type: ignore[typeddict-item]
 
 
-def _rewrite(bag: Bag) -> None:
-    """Replace a damaged MCAP file with a complete one holding its intact messages; keep the original."""
-    scratch = bag.path / ".reindex"
-    shutil.rmtree(scratch, ignore_errors=True)
-    with BagWriter(scratch, flush_period_s=float("inf")) as writer:
+def copy_bag(bag: Bag, target: str | os.PathLike[str], *, chunk_size: int = DEFAULT_CHUNK_SIZE) -> Path:
+    """Write ``bag``'s metadata records, topics and (intact) messages into the new bag directory
+    ``target``, in chunks of ``chunk_size`` bytes; the new MCAP file's path."""
+    with BagWriter(target, flush_period_s=float("inf"), chunk_size=chunk_size) as writer:
         for name, values in bag.mcap_metadata.items():
             writer.add_metadata(name, values)
         for info in bag.topics.values():
@@ -652,6 +652,14 @@ def _rewrite(bag: Bag) -> None:
         for message in bag.messages():
             writer.write(message.topic, message.log_time_ns, message.data,
                          publish_time_ns=message.publish_time_ns)
+    return writer.mcap_path
+
+
+def _rewrite(bag: Bag) -> None:
+    """Replace a damaged MCAP file with a complete one holding its intact messages; keep the original."""
+    scratch = bag.path / ".reindex"
+    shutil.rmtree(scratch, ignore_errors=True)
+    rewritten = copy_bag(bag, scratch)
     os.replace(bag.mcap_path, bag.mcap_path.with_name(bag.mcap_path.name + ".truncated"))
-    os.replace(writer.mcap_path, bag.mcap_path)
+    os.replace(rewritten, bag.mcap_path)
     shutil.rmtree(scratch)

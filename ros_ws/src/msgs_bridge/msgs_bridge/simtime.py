@@ -105,15 +105,16 @@ def step_time_ns(k: int, period_s: float) -> int:
     return round(k * period_s * 1e9)
 
 
-def fifo_threads(priority: int, what: str = "cpu_priority") -> dict[int, tuple[int, int]]:
-    """Every thread of this process (the DDS threads too) at SCHED_FIFO ``priority``; their old policies.
+def fifo_threads(priority: int, what: str = "cpu_priority", pid: int | None = None) -> dict[int, tuple[int, int]]:
+    """Every thread of this process (or of process ``pid``; the DDS threads too) at SCHED_FIFO ``priority``;
+    their old policies.
 
     ParameterError naming ``what`` when the process may not (no CAP_SYS_NICE); threads already
     changed are given back first. ``restore_threads`` undoes it.
     """
     previous: dict[int, tuple[int, int]] = {}
     try:
-        for task in map(int, os.listdir("/proc/self/task")):
+        for task in map(int, os.listdir(f"/proc/{'self' if pid is None else pid}/task")):
             previous[task] = (os.sched_getscheduler(task), os.sched_getparam(task).sched_priority)
             os.sched_setscheduler(task, os.SCHED_FIFO, os.sched_param(priority))
     except (OSError, AttributeError) as exc:

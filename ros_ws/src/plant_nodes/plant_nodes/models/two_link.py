@@ -235,7 +235,6 @@ class TwoLinkModel:
         self._y = np.zeros(4)
         self._work = np.zeros((5, 4))
         self._tau_max = params.actuator.torque_max
-        self._substep_h, self._substeps = 0.0, 1
         self._t = 0.0
         self.reset()
 
@@ -269,9 +268,7 @@ class TwoLinkModel:
         tau1, tau2 = self.clamp(u)
         if not (h > 0.0 and math.isfinite(h)):
             raise CommandError(f"step h = {h!r} s must be positive and finite")
-        if h != self._substep_h:  # the sub-step count of the last h, kept: a loop steps one h
-            self._substep_h, self._substeps = h, max(1, math.ceil(h / self.params.integrator.max_substep - 1e-9))
-        n = self._substeps
+        n = max(1, math.ceil(h / self.params.integrator.max_substep - 1e-9))
         before = self._y.copy()
         if not _advance(self._y, self._t, tau1, tau2, h / n, n, self._prm, self._work):
             bad = self._y.copy()
