@@ -10,8 +10,9 @@ Accuracy: the largest error of position and chamber pressures against a tight re
 * the paper's trajectories: Tran 2021's MSS + LuGre law in closed loop (in process, sensors and
   DAC as over topics) on the short step 0.25 m and sine 0.5 Hz cases of ``hust_table.py --short``;
   the reference integrates the commands that each method's own run applied;
-* the open-loop step tests of ``tests/plant_nodes/test_hust_model.py`` (valve steps and a sine
-  mid-stroke, the same near the cap-end stop, a blocked chamber charged and exhausted at the stop).
+* the open-loop verification runs of ``plant_nodes.verification.hust``, which the model tests
+  (``tests/plant_nodes/test_hust_model.py``) hold every method to: valve steps and a sine
+  mid-stroke, the same near the cap-end stop, a blocked chamber charged and exhausted at the stop.
 
 Relative errors are the largest error divided by the largest magnitude of the reference signal.
 
@@ -32,72 +33,28 @@ import os
 import platform
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numba
 import numpy as np
 from plant_step import cpu_model, summary, time_plant
-from scipy.integrate import solve_ivp
 
 from plant_nodes.models.hust import METHODS, HustModel, HustParams, load_hust_params
+from plant_nodes.verification.hust import (
+    REFERENCE_ATOL,
+    REFERENCE_METHOD,
+    REFERENCE_RTOL,
+    open_loop_runs,
+    reference,
+)
 
 DEFAULT_OUT = Path(__file__).resolve().parent / "results" / "integrators.json"
-NULL = 2.5
-REFERENCE = {"method": "LSODA", "rtol": 1e-9, "atol": [1e-12, 1e-10, 1e-5, 1e-5, 1e-13]}  # x, v, p1, p2, w
+REFERENCE = {"method": REFERENCE_METHOD, "rtol": REFERENCE_RTOL, "atol": list(REFERENCE_ATOL)}  # x, v, p1, p2, w
 ACCURACY_TARGET = 1e-3  # issue 20: within 1e-3 relative of the tight reference
 COST_TARGET_US = 3.0  # issue 20: plant step median
-
-
-def mixed_run(t: float) -> np.ndarray:
-    """Valve steps, both valves charging, both exhausting, a biased 2 Hz sine (the model test's run)."""
-    common = 1.5 if 0.55 <= t < 0.70 else -1.5 if 0.70 <= t < 0.85 else 0.0
-    if t < 0.05 or 0.30 <= t < 0.85:
-        du = 0.0
-    elif t < 0.15:
-        du = 1.0
-    elif t < 0.30:
-        du = -1.0
-    else:
-        du = 0.8 * math.sin(2 * math.pi * 2.0 * (t - 0.85)) + 0.1
-    return np.array([NULL + du + common, NULL - du + common])
-
-
-def near_stop_run(t: float) -> np.ndarray:
-    """Steps and a biased 5 Hz sine 0.3 to 18 mm off the cap-end stop."""
-    if t < 0.02 or 0.12 <= t < 0.3:
-        du = 0.0
-    elif t < 0.12:
-        du = 0.6 if t < 0.06 else -0.6
-    else:
-        du = 0.5 * math.sin(2 * math.pi * 5.0 * (t - 0.3)) - 0.15
-    return np.array([NULL + du, NULL - du])
-
-
-def blocked_run(t: float) -> np.ndarray:
-    """Piston held at x = L by chamber 1 at ps; the small rod-side chamber charges and exhausts."""
-    return np.array([5.0, (5.0, 3.0, 0.0, 2.0)[int(t / 0.05) % 4]])
-
-
-A1, A2 = 4.9e-4, 4.12e-4
-OPEN_LOOP: dict[str, tuple[Callable[[float], np.ndarray], float, float, float, float]] = {
-    "mixed (valve steps, sine)": (mixed_run, 0.15, 2.5e5, 2.5e5 * A1 / A2, 2.0),
-    "near the cap-end stop": (near_stop_run, 0.004, 2e5 * A2 / A1, 2e5, 1.0),
-    "blocked chamber at the stop": (blocked_run, 0.3, 5e5, 1e5, 0.4),
-}
-
-
-def reference(model: HustModel, start: np.ndarray, calls: list[tuple[np.ndarray, float]]) -> np.ndarray:
-    """The tight reference over the held commands of ``calls`` [(u, h)], from ``start`` [x, v, p1, p2, w]."""
-    atol = np.array(REFERENCE["atol"])
-    out, s, t = [start], start, 0.0
-    for u, h in calls:
-        sol = solve_ivp(lambda _t, y, u=u: model.derivatives(y, u), (t, t + h), s,
-                        method=REFERENCE["method"], rtol=REFERENCE["rtol"], atol=atol)
-        s, t = sol.y[:, -1], t + h
-        out.append(s)
-    return np.array(out)
+RUN_LABELS = {"mixed": "mixed (valve steps, sine)", "near_stop": "near the cap-end stop",
+              "blocked": "blocked chamber at the stop"}  # the result file's names of the verification runs
 
 
 def errors(model: HustModel, states: np.ndarray, ref: np.ndarray, periods: int) -> dict[str, float]:
@@ -138,14 +95,15 @@ def recording(model: HustModel) -> list[tuple[np.ndarray, float]]:
 def open_loop_accuracy(params: HustParams) -> dict[str, dict[str, float]]:
     """Errors on the model test's open-loop runs."""
     out = {}
-    for name, (command, x0, p1, p2, duration) in OPEN_LOOP.items():
+    for run in open_loop_runs(params):
         model = HustModel(params)
         calls = recording(model)
-        model.reset(x0, p1, p2)
+        model.reset(run.x0, run.p1, run.p2)
         h = params.period
-        for i in range(round(duration / h)):
-            model.step(command(i * h), h)
-        out[name] = errors(model, np.array(model.trace), reference(model, model.trace[0], calls), len(calls))
+        for i in range(round(run.duration / h)):
+            model.step(run.command(i * h), h)
+        ref = reference(model, model.trace[0], calls)
+        out[RUN_LABELS[run.name]] = errors(model, np.array(model.trace), ref, len(calls))
     return out
 
 

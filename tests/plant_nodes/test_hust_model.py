@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 import yaml
 from numpy.testing import assert_allclose, assert_array_equal
-from scipy.integrate import solve_ivp
 
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.params import read_yaml
@@ -28,9 +27,9 @@ from plant_nodes.models.hust import (
     load_hust_params,
     stability_function,
 )
+from plant_nodes.verification.hust import OpenLoopRun, open_loop_runs, reference, simulate
 
 PS, PATM, NULL = 5e5, 1e5, 2.5
-Command = Callable[[float], np.ndarray]
 
 
 @pytest.fixture(scope="module", params=METHODS)
@@ -44,73 +43,18 @@ def with_method(params: HustParams, overrides: dict[str, float]) -> HustParams:
     return load_hust_params(overrides={"integrator.method": params.integrator.method, **overrides})
 
 
-def mixed_run(t: float) -> np.ndarray:
-    """2 s of valve steps, both valves charging, both exhausting, then a biased sine (Eq. 10 form)."""
-    common = 1.5 if 0.55 <= t < 0.70 else -1.5 if 0.70 <= t < 0.85 else 0.0
-    if t < 0.05 or 0.30 <= t < 0.85:
-        du = 0.0
-    elif t < 0.15:
-        du = 1.0
-    elif t < 0.30:
-        du = -1.0
-    else:
-        du = 0.8 * math.sin(2 * math.pi * 2.0 * (t - 0.85)) + 0.1
-    return np.array([NULL + du + common, NULL - du + common])
+DEFAULTS = load_hust_params()
+RUNS = {run.name: run for run in open_loop_runs(DEFAULTS)}
+mixed_run = RUNS["mixed"].command
 
 
-def near_stop_run(t: float) -> np.ndarray:
-    """Steps and a biased 5 Hz sine 0.3 to 18 mm off the cap-end stop, where chamber 1 is small."""
-    if t < 0.02 or 0.12 <= t < 0.3:
-        du = 0.0
-    elif t < 0.12:
-        du = 0.6 if t < 0.06 else -0.6
-    else:
-        du = 0.5 * math.sin(2 * math.pi * 5.0 * (t - 0.3)) - 0.15
-    return np.array([NULL + du, NULL - du])
-
-
-def blocked_run(t: float) -> np.ndarray:
-    """Piston held at x = L by chamber 1 at ps; the small rod-side chamber charges and exhausts."""
-    return np.array([5.0, (5.0, 3.0, 0.0, 2.0)[int(t / 0.05) % 4]])
-
-
-def simulate(model: HustModel, command: Command, duration: float) -> tuple[np.ndarray, list[np.ndarray]]:
-    """Step ``model`` at its period; the states and the held commands."""
-    h = model.params.period
-    states, commands = [model.state], []
-    for i in range(round(duration / h)):
-        u = command(i * h)
-        model.step(u, h)
-        states.append(model.state)
-        commands.append(u)
-    return np.array(states), commands
-
-
-def reference(model: HustModel, start: np.ndarray, commands: list[np.ndarray]) -> np.ndarray:
-    """solve_ivp (LSODA, rtol 1e-9) on model.derivatives over the same held-input intervals."""
-    h = model.params.period
-    atol = np.array([1e-12, 1e-10, 1e-5, 1e-5, 1e-13])
-    out, s = [start], start
-    for i, u in enumerate(commands):
-        sol = solve_ivp(lambda t, y, u=u: model.derivatives(y, u), (i * h, (i + 1) * h), s,
-                        method="LSODA", rtol=1e-9, atol=atol)
-        s = sol.y[:, -1]
-        out.append(s)
-    return np.array(out)
-
-
-@pytest.mark.parametrize(("command", "x0", "p1", "p2", "duration"), [
-    (mixed_run, 0.15, 2.5e5, 2.5e5 * 4.9e-4 / 4.12e-4, 2.0),
-    (near_stop_run, 0.004, 2e5 * 4.12e-4 / 4.9e-4, 2e5, 1.0),
-    (blocked_run, 0.3, PS, PATM, 0.4),
-])
-def test_matches_a_tight_reference_at_the_control_period(
-        params: HustParams, command: Command, x0: float, p1: float, p2: float, duration: float) -> None:
+@pytest.mark.parametrize("run", RUNS.values(), ids=RUNS.keys())
+def test_matches_a_tight_reference_at_the_control_period(params: HustParams, run: OpenLoopRun) -> None:
     model = HustModel(params)
-    model.reset(x0, p1, p2)
-    states, commands = simulate(model, command, duration)
-    ref = reference(model, states[0], commands)
-    assert 0.0 < states[:, 0].min() or command is blocked_run  # the mixed run stays off the stops
+    model.reset(run.x0, run.p1, run.p2)
+    states, commands = simulate(model, run.command, run.duration)
+    ref = reference(model, states[0], [(u, params.period) for u in commands])
+    assert 0.0 < states[:, 0].min() or run.name == "blocked"  # the other runs stay off the stops
     assert_allclose(states[:, 0], ref[:, 0], rtol=0, atol=1e-6)
     assert_allclose(states[:, 2:4], ref[:, 2:4], rtol=0, atol=100.0)
 
