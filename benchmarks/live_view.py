@@ -5,14 +5,17 @@ case by case for ``--rounds`` rounds in the same process, so that every case see
 
 - ``off``: run_experiment's graph;
 - ``idle``: the same with ``--live-view`` and no client (the view advertises, reads nothing);
-- ``watched``: with a WebSocket client (the ``websockets`` package, the Foxglove protocol by hand)
-  subscribed to every channel for the whole run.
+- ``watched``: the graph without ``--live-view``, and ``scripts/live_view.py --sim-time`` started
+  beside it on its domain (the same node), with a WebSocket client (the ``websockets`` package, the
+  Foxglove protocol by hand) subscribed to every channel for the whole run; the view relays in
+  batches (its default ``batch_period``, 10 ms);
+- ``watched_per_sample``: the same with ``--batch-period 0``, each sample relayed as it arrives.
 
 Figures are the plant's own (commands on time, latency p50/p99/max, late samples) plus, when
 watched, the messages the client received and the live view's CPU time (from ``/proc``, from its
 first message on: start-up excluded) per message.
 
-    python benchmarks/live_view.py [--duration 30] [--rounds 2]
+    python benchmarks/live_view.py [--duration 30] [--rounds 2] [--cases off,idle,watched,watched_per_sample]
 """
 
 from __future__ import annotations
@@ -21,7 +24,9 @@ import argparse
 import asyncio
 import json
 import os
+import signal
 import socket
+import subprocess
 import sys
 import tempfile
 import threading
@@ -37,7 +42,9 @@ from msgs_bridge.domains import pick_free_domain
 from rig_experiments.experiment import ExperimentSpec
 
 RESULTS = Path(__file__).resolve().parent / "results" / "live_view.json"
-CASES = ("off", "idle", "watched")
+CASES = ("off", "idle", "watched", "watched_per_sample")
+WATCHED = {"watched": None, "watched_per_sample": 0.0}  # case -> the standalone view's --batch-period
+ROOT = Path(__file__).resolve().parents[1]
 RIG = "hust"
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
@@ -48,27 +55,39 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _live_view_cpu_s() -> float | None:
-    """User + system CPU seconds of this machine's live-view process, or None if there is none."""
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            if b"sys.argv[0] = 'live_view'" not in (entry / "cmdline").read_bytes():  # the launcher's node
-                continue
-            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
-    return None
+def _cpu_s(pid: int) -> float | None:
+    """User + system CPU seconds of process ``pid``, or None once it has gone."""
+    try:
+        fields = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
+
+
+def start_view(port: int, domain_id: int, batch_period: float | None) -> subprocess.Popen[bytes]:
+    """``scripts/live_view.py`` on ``domain_id`` under sim time, listening on ``port``."""
+    command = [sys.executable, str(ROOT / "scripts" / "live_view.py"), "--address", str(port), "--domain",
+               str(domain_id), "--sim-time"]
+    if batch_period is not None:
+        command += ["--batch-period", str(batch_period)]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def stop_view(view: subprocess.Popen[bytes]) -> None:
+    view.send_signal(signal.SIGINT)
+    try:
+        view.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        view.kill()
+        view.wait()
 
 
 class Watcher(threading.Thread):
     """A Foxglove client subscribed to every channel the view advertises, counting what it receives."""
 
-    def __init__(self, port: int) -> None:
+    def __init__(self, port: int, pid: int) -> None:
         super().__init__(daemon=True)
-        self.port, self.messages, self.bytes = port, 0, 0
+        self.port, self.pid, self.messages, self.bytes = port, pid, 0, 0
         self.cpu_first: float | None = None  # the view's CPU seconds at the first message (start-up excluded)
         self.cpu_s = 0.0
         self.stop = threading.Event()
@@ -93,7 +112,7 @@ class Watcher(threading.Thread):
                 try:
                     frame = await asyncio.wait_for(ws.recv(), 1.0)
                 except TimeoutError:
-                    self.cpu_s = _live_view_cpu_s() or self.cpu_s
+                    self.cpu_s = _cpu_s(self.pid) or self.cpu_s
                     continue
                 except websockets.ConnectionClosed:
                     return
@@ -106,27 +125,33 @@ class Watcher(threading.Thread):
                     self.messages += 1
                     self.bytes += len(frame)
                     if self.cpu_first is None:
-                        self.cpu_first = _live_view_cpu_s()
+                        self.cpu_first = _cpu_s(self.pid)
                     if self.messages % 5000 == 0:
-                        self.cpu_s = _live_view_cpu_s() or self.cpu_s
+                        self.cpu_s = _cpu_s(self.pid) or self.cpu_s
 
 
 def one_run(case: str, duration: float) -> dict[str, Any]:
     controller, reference = RIGS[RIG]
     port = _free_port()
-    watcher = Watcher(port) if case == "watched" else None
+    view = watcher = None
     with tempfile.TemporaryDirectory() as out, pick_free_domain() as lease:
         spec = ExperimentSpec(rig=RIG, controller=controller, reference=reference, duration=duration,
                               out=Path(out) / "run", realtime=True, domain_id=lease.domain_id,
-                              live_view=str(port) if case != "off" else "")
-        if watcher is not None:
+                              live_view=str(port) if case == "idle" else "")
+        if case in WATCHED:
+            view = start_view(port, lease.domain_id, WATCHED[case])
+            watcher = Watcher(port, view.pid)
             watcher.start()
         started = time.perf_counter()
-        metrics = realtime_run(spec, None)
-        wall = time.perf_counter() - started
-        if watcher is not None:
-            watcher.stop.set()
-            watcher.join(timeout=10)
+        try:
+            metrics = realtime_run(spec, None)
+        finally:
+            wall = time.perf_counter() - started
+            if watcher is not None and view is not None:
+                watcher.cpu_s = _cpu_s(view.pid) or watcher.cpu_s  # at the graph's end
+                watcher.stop.set()
+                watcher.join(timeout=10)
+                stop_view(view)
     figures = {k: metrics.get(k) for k in FIGURES}
     figures.update({"case": case, "completed": metrics["completed"], "wall_s": round(wall, 1),
                     "load_average": list(os.getloadavg())})
@@ -142,18 +167,22 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=30.0, help="seconds per run")
     parser.add_argument("--rounds", type=int, default=2, help="rounds of the three cases, alternated")
+    parser.add_argument("--cases", default=",".join(CASES), help=f"cases to alternate, of {', '.join(CASES)}")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
+    cases = [c.strip() for c in args.cases.split(",") if c.strip()]
+    if not cases or not set(cases) <= set(CASES):
+        parser.error(f"--cases must name some of {', '.join(CASES)}, got {args.cases!r}")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     runs = []
     for round_index in range(args.rounds):
-        for case in CASES:
+        for case in cases:
             run = one_run(case, args.duration)
             run["round"] = round_index
             runs.append(run)
             extra = (f"; client got {run['messages_received']} messages, view CPU {run['live_view_cpu_s']} s "
-                     f"({run['live_view_cpu_us_per_message']} us/message)" if case == "watched" else "")
-            print(f"round {round_index} {case:7s}: on time {100 * (run['commands_on_time_share'] or 0):.2f} %, "
+                     f"({run['live_view_cpu_us_per_message']} us/message)" if case in WATCHED else "")
+            print(f"round {round_index} {case:18s}: on time {100 * (run['commands_on_time_share'] or 0):.2f} %, "
                   f"latency p50 {run['command_latency_p50_ms']} p99 {run['command_latency_p99_ms']} max "
                   f"{run['command_latency_max_ms']} ms, late samples {run['samples_late']}, load "
                   f"{run['load_average'][0]:.1f}{extra}", flush=True)

@@ -1,6 +1,7 @@
 """Serve a running graph's topics to Foxglove over its WebSocket protocol, next to any running graph.
 
     .venv/bin/python scripts/live_view.py [--address [HOST:]PORT] [--domain N] [--topics T ...] [--sim-time]
+        [--batch-period S]
 
 Then in Foxglove: Open connection, Foxglove WebSocket, ws://127.0.0.1:8765 (the default; a bare port
 listens on this machine only, 0.0.0.0:PORT on every interface). Join the graph's DDS domain with
@@ -26,6 +27,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--domain", help="ROS_DOMAIN_ID of the graph (default: the environment's)")
     parser.add_argument("--topics", nargs="+", default=[], help="topics to serve (default: every one)")
     parser.add_argument("--sim-time", action="store_true", help="stamp messages with the graph's /clock")
+    parser.add_argument("--batch-period", type=float, metavar="S",
+                        help="relay what queued every S seconds (default 0.01); 0: each sample as it arrives")
     args = parser.parse_args(argv)
     try:
         host, port = parse_address(args.address)
@@ -35,6 +38,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(exc))
     ros_args = ["live_view", "--ros-args", "-p", f"host:={host}", "-p", f"port:={port}",
                 "-p", f"use_sim_time:={'true' if args.sim_time else 'false'}"]
+    if args.batch_period is not None:
+        ros_args += ["-p", f"batch_period:={args.batch_period!r}"]
     if args.topics:
         ros_args += ["-p", f"topics:=[{','.join(args.topics)}]"]
     return live_view_main(ros_args)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import re
 import socket
 import struct
 import subprocess
@@ -33,6 +34,7 @@ pytestmark = pytest.mark.timeout(300)
 ROOT = Path(__file__).resolve().parents[2]
 SUBPROTOCOL = "foxglove.sdk.v1"
 SIM_TIME_SLACK_NS = 1_000_000_000  # a log time in sim time is within this of its stamp
+EXACT_LOG_TIME_SHARE = 0.9  # of batched messages logged at exactly their own sample's /clock time
 MESSAGE_DATA, TIME = 1, 2
 RUN = ["--rig", "hust", "--controller", "mss_lugre", "--reference", "sine", "--offset", "0.15", "--amplitude", "0.1",
        "--frequency", "0.5", "--steady-window", "1", "--no-progress"]
@@ -157,8 +159,15 @@ def test_a_client_decodes_a_running_rigs_sensors_with_the_advertised_schema(tmp_
     log_times = [t for t, _ in messages]
     assert all(abs(log - stamp) <= SIM_TIME_SLACK_NS for log, stamp in zip(log_times, stamps, strict=True))
     assert log_times == sorted(log_times)
+    assert stamps == sorted(set(stamps))  # batches keep the order
+    # The view relays in batches merged in publication order, and the plant publishes /clock before the
+    # sensors of its sample, so a message is logged at its own sample's time unless its tick was lost
+    # (best effort) or came in a later batch than the message.
+    own_time = sum(log == stamp for log, stamp in zip(log_times, stamps, strict=True))
+    assert own_time >= EXACT_LOG_TIME_SHARE * len(stamps), list(zip(log_times, stamps, strict=True))
     assert times and times == sorted(times)
     assert "serving '/hust/position'" in err
+    assert "relaying in batches every 10 ms" in err
 
 
 def test_bad_clients_leave_the_view_and_the_graph_going(env: dict[str, str]) -> None:
@@ -257,8 +266,8 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
                                "--live-view", str(port)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True)
     alone = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "live_view.py"), "--address", str(other),
-                              "--topics", "/hust/position", "/hust/reference"], env=env, stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
+                              "--topics", "/hust/position", "/hust/reference", "--batch-period", "0"], env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ros.init(["observer"], domain_id=int(env["ROS_DOMAIN_ID"]))
     try:
         node = ros.Node("observer")
@@ -276,6 +285,8 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
     assert len(from_launch) == 5 and len(from_script) == 3 and not times  # wall time: no time broadcasts
     assert channel["schemaName"] == "trajectory_msgs/msg/JointTrajectory"
     assert "serving '/hust/command'" not in alone_err  # only the topics asked for
+    assert "relaying each sample as it arrives" in alone_err
+    assert re.search(r"\d+ messages relayed$", alone_err, re.MULTILINE)  # per sample: no batch count
     assert "Traceback" not in alone_err
 
 

@@ -16,6 +16,12 @@ node waits for it) and publishes nothing, so the graph's ownership checks never 
 only copied to the server while a client is subscribed to its channel. Clients that vanish, subscribe
 to unknown channels or send malformed messages are the server's to refuse; the graph goes on.
 
+On the dds backend the view takes its samples in batches (``batch_period``, 10 ms): its readers are
+taken from the executor, so a sample arriving does not wake the view's thread, and a timer takes
+what queued on every reader, merged in publication order, and relays it. Under rclpy each sample is
+relayed as it arrives. A message is logged at its publication time (the writer's source timestamp),
+or under sim time at the last ``/clock`` tick published before it, so batching moves no log time.
+
 :class:`LiveView` holds the logic on any node API; :func:`main` is the executable (``ros2 run
 msgs_bridge live_view``, ``scripts/live_view.py``).
 """
@@ -55,7 +61,12 @@ class LiveViewParameters:
                                     "each is served)")
     subscription_period: float = param(0.1, unit="s", low=0.0, low_exclusive=True,
                                        doc="how often clients' subscriptions are looked at and served")
-    queue_depth: int = param(10, low=1, doc="history depth of every subscription (messages)")
+    batch_period: float = param(0.01, unit="s", low=0.0,
+                                doc="how often the samples queued since the last batch are taken and relayed "
+                                    "together (dds backend; one wake-up per batch instead of per sample); 0 "
+                                    "relays each sample as it arrives, as under rclpy always")
+    queue_depth: int = param(100, low=1, doc="history depth of every subscription (messages); must hold what "
+                                             "arrives in a batch_period and the timer's lateness")
 
 
 def parse_address(text: str) -> tuple[str, int]:
@@ -154,12 +165,19 @@ class LiveView:
         self._subscriptions: dict[str, Any] = {}
         self._refused: set[str] = set()
         self._now_ns = 0
+        self._clock_moved = False
+        self._batched: list[tuple[str, Any]] = []  # (topic, subscription taken from the executor) when batching
+        self.batching = self.params.batch_period > 0 and hasattr(node, "take_over")
         self.relayed = 0
+        self.batches = 0  # batches that relayed at least one message
         node.get_logger().info(f"live view on ws://{self.params.host}:{self.server.port} "
-                               "(Foxglove: Open connection, Foxglove WebSocket)")
-        steady = ros.Clock(clock_type=ros.ClockType.STEADY_TIME)
-        node.create_timer(self.params.graph_period, self.search_graph, clock=steady)
-        node.create_timer(self.params.subscription_period, self.serve_subscriptions, clock=steady)
+                               "(Foxglove: Open connection, Foxglove WebSocket), "
+                               + (f"relaying in batches every {self.params.batch_period * 1e3:g} ms"
+                                  if self.batching else "relaying each sample as it arrives"))
+        self._steady = ros.Clock(clock_type=ros.ClockType.STEADY_TIME)
+        node.create_timer(self.params.graph_period, self.search_graph, clock=self._steady)
+        node.create_timer(self.params.subscription_period, self.serve_subscriptions, clock=self._steady)
+        self._batch_timer: Any = None  # made with the first subscription: an idle view does not wake for it
 
     @property
     def port(self) -> int:
@@ -216,25 +234,59 @@ class LiveView:
         profile = self.ros.QoSProfile(history=self.ros.HistoryPolicy.KEEP_LAST, depth=self.params.queue_depth,
                                       reliability=self.ros.ReliabilityPolicy.BEST_EFFORT,
                                       durability=self.ros.DurabilityPolicy.VOLATILE)
-        clock = topic == CLOCK_TOPIC and self.use_sim_time
-
         def on_message(data: bytes, info: Mapping[str, Any]) -> None:
-            if clock:
-                self._now_ns = sim_time_ns(data)
-                self.server.broadcast_time(self._now_ns)
-            if channel.has_sinks():
-                channel.log(bytes(data), log_time=self._now_ns if self.use_sim_time else time.time_ns())
-                self.relayed += 1
+            self._relay(topic, channel, data, info.get("source_timestamp"))
+            self._broadcast_time()
 
-        self._subscriptions[topic] = self.node.create_subscription(self.ros.get_message(msgtype), topic,
-                                                                   on_message, profile, raw=True)
+        subscription = self.node.create_subscription(self.ros.get_message(msgtype), topic, on_message, profile,
+                                                     raw=True)
+        self._subscriptions[topic] = subscription
+        if self.batching:  # from now on its samples wait for relay_batch (one it already had was relayed)
+            self._batched.append((topic, self.node.take_over(subscription)))
+            if self._batch_timer is None:
+                self._batch_timer = self.node.create_timer(self.params.batch_period, self.relay_batch,
+                                                           clock=self._steady)
         self.node.get_logger().info(f"subscribed to '{topic}' for a client")
+
+    def relay_batch(self) -> None:
+        """Relay every sample queued since the last batch, all topics merged in publication order.
+
+        A sample that arrives alone costs its reader a thread wake-up and the transport's hand-over
+        (most of the 72 us per message measured per sample, docs/live_view.md); taken in batches, that
+        cost is shared by the batch. Merging by source timestamp keeps each message after the ``/clock``
+        tick published before it, so sim-time log times are those of per-sample relaying.
+        """
+        waiting = [(info.source_timestamp, topic, data)
+                   for topic, held in self._batched for data, info in held.take()]
+        waiting.sort(key=lambda sample: sample[0] or 0)  # stable: one topic's samples stay in order
+        relayed = self.relayed
+        for stamp, topic, data in waiting:
+            self._relay(topic, self._channels[topic], data, stamp)
+        self._broadcast_time()
+        self.batches += self.relayed > relayed
+
+    def _relay(self, topic: str, channel: Any, data: bytes, source_ns: int | None) -> None:
+        """Log one sample on its channel: at the last ``/clock`` tick under sim time, else when it was published."""
+        if topic == CLOCK_TOPIC and self.use_sim_time:
+            self._now_ns = sim_time_ns(data)
+            self._clock_moved = True
+        if channel.has_sinks():
+            log_time = self._now_ns if self.use_sim_time else source_ns or time.time_ns()
+            channel.log(bytes(data), log_time=log_time)
+            self.relayed += 1
+
+    def _broadcast_time(self) -> None:
+        """Tell the clients the graph's time once it moved (the protocol's ``time`` capability)."""
+        if self._clock_moved:
+            self.server.broadcast_time(self._now_ns)
+            self._clock_moved = False
 
     def close(self) -> None:
         """Stop the server (its clients see the connection close) and say what was relayed."""
         self.server.stop()
+        batches = f" in {self.batches} batches" if self.batching else ""
         self.node.get_logger().info(f"live view stopped: {len(self._channels)} channels, "
-                                    f"{len(self._subscriptions)} subscribed, {self.relayed} messages relayed")
+                                    f"{len(self._subscriptions)} subscribed, {self.relayed} messages relayed{batches}")
 
 
 def _read_parameters(node: Any) -> LiveViewParameters:

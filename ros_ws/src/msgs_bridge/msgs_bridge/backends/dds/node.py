@@ -171,6 +171,20 @@ class OwnThreadSubscription:
             self.subscription.deliver(data, info.source_timestamp)
         return len(taken)
 
+    def take(self) -> list[tuple[bytes, Any]]:
+        """The samples waiting now, as (XCDR1 bytes, DDS SampleInfo), without waiting or running the callback.
+
+        For a caller that polls several readers on its own schedule and merges their samples itself.
+        """
+        if self.node.context.closed:
+            return []
+        try:
+            return self.subscription.take()
+        except (DDSException, OSError):
+            if self.node.context.closed:
+                return []
+            raise
+
 
 class Timer:
     """A periodic callback on the node's clock (ROS time, so it follows ``/clock`` under sim time)."""
