@@ -4,7 +4,9 @@ One realtime hust graph (MSS + LuGre at 1.16 ms, as ``benchmarks/realtime.py``) 
 case by case for ``--rounds`` rounds in the same process, so that every case sees the same machine:
 
 - ``off``: run_experiment's graph;
-- ``idle``: the same with ``--live-view`` and no client (the view advertises, reads nothing);
+- ``idle``: the same with ``--live-view`` and no client (the view advertises, reads nothing); its
+  CPU share is the slope of its CPU time over the run's second half (sampled every second), start-up
+  left out;
 - ``watched``: the graph without ``--live-view``, and ``scripts/live_view.py --sim-time`` started
   beside it on its domain (the same node), with a WebSocket client (the ``websockets`` package, the
   Foxglove protocol by hand) subscribed to every channel for the whole run; the view relays in
@@ -82,6 +84,41 @@ def stop_view(view: subprocess.Popen[bytes]) -> None:
         view.wait()
 
 
+def _launched_view_pid() -> int | None:
+    """The pid of the live view that run_experiment's launcher started, or None."""
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and b"sys.argv[0] = 'live_view'" in (entry / "cmdline").read_bytes():
+                return int(entry.name)
+        except OSError:
+            continue
+    return None
+
+
+class CpuSampler(threading.Thread):
+    """The CPU seconds of the launched live view, sampled every second while the run lasts."""
+
+    def __init__(self) -> None:
+        super().__init__(daemon=True)
+        self.samples: list[tuple[float, float]] = []  # (monotonic s, CPU s)
+        self.stop = threading.Event()
+
+    def run(self) -> None:
+        pid = None
+        while not self.stop.wait(1.0):
+            pid = pid or _launched_view_pid()
+            cpu = _cpu_s(pid) if pid else None
+            if cpu is not None:
+                self.samples.append((time.monotonic(), cpu))
+
+    def share(self) -> float | None:
+        """CPU share of a core over the second half of the samples (None with fewer than 4)."""
+        if len(self.samples) < 4:
+            return None
+        (t0, c0), (t1, c1) = self.samples[len(self.samples) // 2], self.samples[-1]
+        return (c1 - c0) / (t1 - t0)
+
+
 class Watcher(threading.Thread):
     """A Foxglove client subscribed to every channel the view advertises, counting what it receives."""
 
@@ -142,11 +179,17 @@ def one_run(case: str, duration: float) -> dict[str, Any]:
             view = start_view(port, lease.domain_id, WATCHED[case])
             watcher = Watcher(port, view.pid)
             watcher.start()
+        sampler = CpuSampler() if case == "idle" else None
+        if sampler is not None:
+            sampler.start()
         started = time.perf_counter()
         try:
             metrics = realtime_run(spec, None)
         finally:
             wall = time.perf_counter() - started
+            if sampler is not None:
+                sampler.stop.set()
+                sampler.join(timeout=10)
             if watcher is not None and view is not None:
                 watcher.cpu_s = _cpu_s(view.pid) or watcher.cpu_s  # at the graph's end
                 watcher.stop.set()
@@ -155,12 +198,28 @@ def one_run(case: str, duration: float) -> dict[str, Any]:
     figures = {k: metrics.get(k) for k in FIGURES}
     figures.update({"case": case, "completed": metrics["completed"], "wall_s": round(wall, 1),
                     "load_average": list(os.getloadavg())})
+    if sampler is not None:
+        share = sampler.share()
+        figures["live_view_idle_cpu_share"] = None if share is None else round(share, 4)
     if watcher is not None:
         serving = watcher.cpu_s - (watcher.cpu_first or 0.0)  # CPU while serving, start-up excluded
         figures.update({"messages_received": watcher.messages, "bytes_received": watcher.bytes,
                         "live_view_cpu_s": round(serving, 2),
                         "live_view_cpu_us_per_message": round(1e6 * serving / max(1, watcher.messages - 1), 1)})
     return figures
+
+
+def describe(run: dict[str, Any]) -> str:
+    """One line of a run's figures."""
+    line = (f"on time {100 * (run['commands_on_time_share'] or 0):.2f} %, latency p50 {run['command_latency_p50_ms']} "
+            f"p99 {run['command_latency_p99_ms']} max {run['command_latency_max_ms']} ms, late samples "
+            f"{run['samples_late']}, load {run['load_average'][0]:.1f}")
+    if run["case"] in WATCHED:
+        line += (f"; client got {run['messages_received']} messages, view CPU {run['live_view_cpu_s']} s "
+                 f"({run['live_view_cpu_us_per_message']} us/message)")
+    elif run["case"] == "idle":
+        line += f"; idle view CPU {100 * (run['live_view_idle_cpu_share'] or 0):.2f} % of a core"
+    return line
 
 
 def main() -> None:
@@ -180,12 +239,7 @@ def main() -> None:
             run = one_run(case, args.duration)
             run["round"] = round_index
             runs.append(run)
-            extra = (f"; client got {run['messages_received']} messages, view CPU {run['live_view_cpu_s']} s "
-                     f"({run['live_view_cpu_us_per_message']} us/message)" if case in WATCHED else "")
-            print(f"round {round_index} {case:18s}: on time {100 * (run['commands_on_time_share'] or 0):.2f} %, "
-                  f"latency p50 {run['command_latency_p50_ms']} p99 {run['command_latency_p99_ms']} max "
-                  f"{run['command_latency_max_ms']} ms, late samples {run['samples_late']}, load "
-                  f"{run['load_average'][0]:.1f}{extra}", flush=True)
+            print(f"round {round_index} {case:18s}: {describe(run)}", flush=True)
     write_figures({"benchmark": "live_view", "rig": RIG, "duration_s": args.duration,
                    "machine": machine_description(), "runs": runs}, args.out)
 

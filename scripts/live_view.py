@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ParameterError, DomainError) as exc:
         parser.error(str(exc))
     ros_args = ["live_view", "--ros-args", "-p", f"host:={host}", "-p", f"port:={port}",
-                "-p", f"use_sim_time:={'true' if args.sim_time else 'false'}"]
+                "-p", f"follow_clock:={'true' if args.sim_time else 'false'}"]
     if args.batch_period is not None:
         ros_args += ["-p", f"batch_period:={args.batch_period!r}"]
     if args.topics:

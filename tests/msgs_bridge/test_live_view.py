@@ -34,6 +34,7 @@ pytestmark = pytest.mark.timeout(300)
 ROOT = Path(__file__).resolve().parents[2]
 SUBPROTOCOL = "foxglove.sdk.v1"
 SIM_TIME_SLACK_NS = 1_000_000_000  # a log time in sim time is within this of its stamp
+GRAPH_CLOCK_READERS = 2  # run_experiment's recorder and reference node (neither a use_sim_time node)
 EXACT_LOG_TIME_SHARE = 0.9  # of batched messages logged at exactly their own sample's /clock time
 MESSAGE_DATA, TIME = 1, 2
 RUN = ["--rig", "hust", "--controller", "mss_lugre", "--reference", "sine", "--offset", "0.15", "--amplitude", "0.1",
@@ -288,6 +289,35 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
     assert "relaying each sample as it arrives" in alone_err
     assert re.search(r"\d+ messages relayed$", alone_err, re.MULTILINE)  # per sample: no batch count
     assert "Traceback" not in alone_err
+
+
+async def _channels_of(port: int, topic: str) -> dict[str, dict[str, Any]]:
+    """Connect, and return the advertised channels once ``topic``'s is among them (the view is up)."""
+    ws = await _connect(port)
+    async with ws:
+        return await _advertised(ws, topic, 60.0)
+
+
+def test_an_idle_view_in_rig_time_reads_no_clock_until_a_client_watches(tmp_path: Path, env: dict[str, str]) -> None:
+    """A sim-time view follows /clock with its own reader, made when a client first subscribes: the
+    node is not a use_sim_time node, whose ROS clock would read every tick of the graph idle too."""
+    from msgs_bridge import api as ros
+
+    port = free_port()
+    run = start_run(tmp_path / "run", env, "--live-view", str(port), duration="600")  # stopped once checked
+    ros.init(["observer"], domain_id=int(env["ROS_DOMAIN_ID"]))
+    try:
+        node = ros.Node("observer")
+        assert "/hust/position" in asyncio.run(_channels_of(port, "/hust/position"))
+        _steady_readers(node, "/clock", GRAPH_CLOCK_READERS)
+        asyncio.run(_receive(port, "/hust/position", 5))
+        _steady_readers(node, "/clock", GRAPH_CLOCK_READERS + 1)  # the view's, to log in rig time
+    except BaseException:
+        ros.try_shutdown()
+        print(stop(run)[-5000:])
+        raise
+    ros.try_shutdown()
+    assert "Traceback" not in stop(run)
 
 
 @pytest.mark.parametrize("address", ["eighty", "70000", "host:", ":-1"])

@@ -205,16 +205,17 @@ def _wait_for(stream: object, words: list[str], timeout_s: float) -> list[str]:
 
 
 @pytest.mark.skipif(not _dds_available(), reason="needs the dds backend (cyclonedds, no rclpy)")
-@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize(("stop", "clock"), [(signal.SIGINT, "use_sim_time"), (signal.SIGTERM, "use_sim_time"),
+                                             (signal.SIGINT, "follow_clock")])
 def test_the_node_records_a_publisher_with_sim_time_and_closes_on_a_signal(
-    tmp_path: Path, stop: signal.Signals
+    tmp_path: Path, stop: signal.Signals, clock: str
 ) -> None:
     env = {**os.environ, "MSGS_BRIDGE_BACKEND": "dds", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
            "ROS_DOMAIN_ID": str(40 + os.getpid() % 50)}
     bag_dir = tmp_path / "recorded"
     recorder = subprocess.Popen(
         [sys.executable, "-m", "msgs_bridge.recorder_node", "--ros-args", "-p", f"output:={bag_dir}",
-         "-p", "use_sim_time:=true", "-p", "topics:=['/hust/position', '/clock']"],
+         "-p", f"{clock}:=true", "-p", "topics:=['/hust/position', '/clock']"],
         env=env, stderr=subprocess.STDOUT, stdout=subprocess.PIPE, text=True)
     publisher = subprocess.Popen([sys.executable, str(HERE / "rig_publisher_child.py"), "4"], env=env,
                                  stdout=subprocess.PIPE, text=True)

@@ -5,8 +5,12 @@ A node like the recorder: it discovers the graph's topics (every non-hidden one,
 Foxglove WebSocket server (the ``foxglove-sdk`` package). Each channel is advertised with its ROS 2
 type name and its ``ros2msg`` definition (the root ``.msg`` text, then ``MSG: pkg/Type`` blocks, as
 rosbag2 writes MCAP schemas) and ``cdr`` message encoding, so Foxglove and its forks decode the live
-channels exactly as they decode a ROS 2 bag. Under ``use_sim_time`` each ``/clock`` tick is broadcast
-as the server's time (the protocol's ``time`` capability) and messages are logged at the last tick.
+channels exactly as they decode a ROS 2 bag. With ``follow_clock`` (or ``use_sim_time``) each ``/clock``
+tick is broadcast as the server's time (the protocol's ``time`` capability) and messages are logged at
+the last tick. ``follow_clock`` is what the launchers set: under ``use_sim_time`` the node's own ROS
+clock would read every ``/clock`` tick whether or not a client watches (one delivery per sample, about
+5 % of a core for a hust graph, measured), where ``follow_clock`` subscribes to ``/clock`` only once a
+client watches something.
 
 It does not disturb the rig: channels are advertised from the graph's discovery data alone, and a
 topic's DDS subscription is made only when a client first subscribes to its channel (and kept after
@@ -55,6 +59,9 @@ class LiveViewParameters:
     port: int = param(8765, low=0, high=65535, doc="TCP port of the WebSocket server (Foxglove's default 8765; "
                                                    "0: any free port, logged)")
     topics: tuple[str, ...] = param((), doc="topics to serve; empty serves every non-hidden topic of the graph")
+    follow_clock: bool = param(False, doc="log messages at the graph's /clock time and broadcast it as the "
+                                          "server's time, reading /clock only while a client watches "
+                                          "(use_sim_time does the same but reads it always)")
     graph_period: float = param(1.0, unit="s", low=0.0, low_exclusive=True,
                                 doc="how often the graph is searched for new topics (a search takes about 3 ms "
                                     "of CPU on a rig's graph; a given topics list is no longer searched once "
@@ -101,15 +108,16 @@ def check_address(address: str) -> tuple[str, int]:
 
 
 def live_view_node(address: str, namespace: str = "/", topics: tuple[str, ...] | list[str] = (), *,
-                   use_sim_time: bool = False, env: dict[str, str] | None = None) -> Any:
-    """The live view as a node of a launch description, listening on ``address`` (``[HOST:]PORT``).
+                   follow_clock: bool = False, env: dict[str, str] | None = None) -> Any:
+    """The live view as a node of a launch description, listening on ``address`` (``[HOST:]PORT``),
+    in the graph's /clock time with ``follow_clock``.
 
     Not required: a live view that cannot start (its port taken) leaves the graph running.
     """
     from msgs_bridge.launching.description import NodeSpec
 
     host, port = parse_address(address)
-    parameters: dict[str, Any] = {"host": host, "port": port, "use_sim_time": use_sim_time}
+    parameters: dict[str, Any] = {"host": host, "port": port, "follow_clock": follow_clock}
     if topics:
         parameters["topics"] = list(topics)
     return NodeSpec("msgs_bridge", "live_view", "live_view", namespace, parameters=[parameters], env=dict(env or {}),
@@ -148,11 +156,11 @@ class LiveView:
         self.node, self.ros, self._foxglove = node, ros, foxglove
         self.params = _read_parameters(node)
         refuse_undeclared_overrides(node)
-        self.use_sim_time = bool(node.get_parameter("use_sim_time").value)
+        self.follow_clock = self.params.follow_clock or bool(node.get_parameter("use_sim_time").value)
         self._wanted = frozenset(node.resolve_topic_name(t) for t in self.params.topics)
         self._definitions = TypeDefinitions()
         self._context = foxglove.Context()
-        capabilities = [foxglove.Capability.Time] if self.use_sim_time else []
+        capabilities = [foxglove.Capability.Time] if self.follow_clock else []
         try:
             # No server listener: the SDK would call it from its own thread, and a Python callback there
             # can deadlock against this thread creating a channel; the timer polls the channels instead.
@@ -206,7 +214,7 @@ class LiveView:
     def serve_subscriptions(self) -> None:
         """Subscribe to the topics a client asked for (and ``/clock`` under sim time once anyone watches)."""
         asked = {topic for topic, channel in self._channels.items() if channel.has_sinks()}
-        if asked and self.use_sim_time and CLOCK_TOPIC in self._channels:
+        if asked and self.follow_clock and CLOCK_TOPIC in self._channels:
             asked.add(CLOCK_TOPIC)  # the server's time follows /clock once anyone watches
         for topic in sorted(asked - self._subscriptions.keys()):
             if topic in self._channels:
@@ -267,11 +275,11 @@ class LiveView:
 
     def _relay(self, topic: str, channel: Any, data: bytes, source_ns: int | None) -> None:
         """Log one sample on its channel: at the last ``/clock`` tick under sim time, else when it was published."""
-        if topic == CLOCK_TOPIC and self.use_sim_time:
+        if topic == CLOCK_TOPIC and self.follow_clock:
             self._now_ns = sim_time_ns(data)
             self._clock_moved = True
         if channel.has_sinks():
-            log_time = self._now_ns if self.use_sim_time else source_ns or time.time_ns()
+            log_time = self._now_ns if self.follow_clock else source_ns or time.time_ns()
             channel.log(bytes(data), log_time=log_time)
             self.relayed += 1
 

@@ -3,7 +3,7 @@
 It discovers topics (all non-hidden ones, or those of the ``topics`` parameter), subscribes to
 each raw (serialized bytes) with a QoS adapted to its publishers' offers as rosbag2 does, and
 writes every payload through :class:`msgs_bridge.bags.writer.BagWriter` into the bag directory
-``output``. With ``use_sim_time`` a message is stamped with the last ``/clock`` value and nothing
+``output``. With ``follow_clock`` (or ``use_sim_time``) a message is stamped with the last ``/clock`` value and nothing
 is recorded before the first ``/clock`` (rosbag2's ``--use-sim-time``); otherwise with the wall
 time at which the callback runs. The bag is closed cleanly on SIGINT, SIGTERM or shutdown, and the
 counts are logged.
@@ -56,6 +56,8 @@ class RecorderParameters:
                                     doc="how often the graph is searched for new topics (rosbag2's "
                                         "--polling-interval, 100 ms by default)")
     queue_depth: int = param(1000, low=1, doc="history depth of every subscription (messages)")
+    follow_clock: bool = param(False, doc="stamp messages at the last /clock tick, as use_sim_time does, without "
+                                          "the node's ROS clock reading /clock too (one delivery per tick less)")
     run_metadata: str = param("", doc="JSON object describing the run, stored in the bag as the MCAP "
                                       f"metadata record '{RUN_METADATA}'; empty: none")
     exclusive_topics: tuple[str, ...] = param(
@@ -284,8 +286,10 @@ class Recorder:
         writer = BagWriter(output, flush_period_s=self.params.flush_period)
         if run_metadata is not None:
             writer.add_metadata(RUN_METADATA, run_metadata)
-        self.session = RecordingSession(writer, topics=topics,
-                                        use_sim_time=bool(node.get_parameter("use_sim_time").value))
+        # The session reads /clock itself; use_sim_time would give the node a second /clock reader for its ROS
+        # clock, which nothing here uses (the timers are steady), so the launchers set follow_clock instead.
+        sim_time = self.params.follow_clock or bool(node.get_parameter("use_sim_time").value)
+        self.session = RecordingSession(writer, topics=topics, use_sim_time=sim_time)
         self._subscriptions: dict[str, Any] = {}
         self._warned: set[str] = set()
         if self.session.use_sim_time:

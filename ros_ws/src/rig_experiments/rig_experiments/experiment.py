@@ -316,7 +316,7 @@ def graph_for(spec: ExperimentSpec, interface: RigInterface, domain: RunDomain |
     # recorded /diagnostics before the run is stopped.
     nodes = [
         NodeSpec("msgs_bridge", "recorder", "recorder", namespace,
-                 parameters=[{"topics": topics, "output": str(spec.out / "bag"), "use_sim_time": True,
+                 parameters=[{"topics": topics, "output": str(spec.out / "bag"), "follow_clock": True,
                               "exclusive_topics": exclusive_topics(topics),
                               "run_metadata": json.dumps(run_metadata(spec, interface, domain))}], env=env),
         NodeSpec("controller_nodes", "controller", "controller", namespace, parameters=[controller], env=env,
@@ -327,7 +327,7 @@ def graph_for(spec: ExperimentSpec, interface: RigInterface, domain: RunDomain |
     ]
     chosen = [node for role, node in zip(NODE_ROLES, nodes, strict=True) if role in spec.nodes]
     if spec.live_view and "plant" in spec.nodes:  # next to the recorder, before the plant's first sample
-        chosen.insert(1, live_view_node(spec.live_view, namespace, topics, use_sim_time=True, env=env))
+        chosen.insert(1, live_view_node(spec.live_view, namespace, topics, follow_clock=True, env=env))
     return LaunchDescription(chosen)
 
 

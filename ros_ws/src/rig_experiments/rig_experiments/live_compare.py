@@ -123,7 +123,7 @@ def graph_for(spec: LiveCompareSpec, interface: RigInterface, domain: RunDomain 
                  **{k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(spec.reference).items()}}
     nodes = [
         NodeSpec("msgs_bridge", "recorder", "recorder", shared,
-                 parameters=[{"topics": topics, "output": str(spec.out / "bag"), "use_sim_time": True,
+                 parameters=[{"topics": topics, "output": str(spec.out / "bag"), "follow_clock": True,
                               "exclusive_topics": exclusive_topics(topics),
                               "run_metadata": json.dumps(_metadata(spec, interface, domain))}]),
         NodeSpec("controller_nodes", "reference", "reference", shared, parameters=[reference], required=False),
@@ -135,7 +135,7 @@ def graph_for(spec: LiveCompareSpec, interface: RigInterface, domain: RunDomain 
         nodes.append(_plant(spec, interface, ns, f"plant_{controller}", clocks[i], len(lanes), reference_topic,
                             progress))
     if spec.live_view:
-        nodes.insert(1, live_view_node(spec.live_view, shared, topics, use_sim_time=True))
+        nodes.insert(1, live_view_node(spec.live_view, shared, topics, follow_clock=True))
     return LaunchDescription(nodes)
 
 

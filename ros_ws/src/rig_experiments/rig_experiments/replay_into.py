@@ -220,7 +220,7 @@ def _replay(run: RecordedRun, controller: str, controller_overrides: str, out: P
     reference_topic = f"{ns}/{interface.reference.topic}"
     command_topic = f"{ns}/{interface.command.topic}"
     topics = [*sensor_topics, reference_topic, command_topic, CLOCK_TOPIC]
-    recorder = {"topics": topics, "exclusive_topics": topics, "output": str(out / "bag"), "use_sim_time": True,
+    recorder = {"topics": topics, "exclusive_topics": topics, "output": str(out / "bag"), "follow_clock": True,
                 "run_metadata": json.dumps(metadata)}
     graph = Graph(LaunchDescription([
         NodeSpec("msgs_bridge", "recorder", "recorder", ns, parameters=[recorder]),
