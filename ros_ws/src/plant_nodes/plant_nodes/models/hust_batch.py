@@ -1,0 +1,280 @@
+"""A batch of hust plants: N plants with their own parameters and seeds, stepped by one compiled call per period.
+
+Each plant is a :class:`~plant_nodes.models.hust.HustModel` whose state array is a row of the batch's
+(N, S) state array and whose constants are a row of the batch's (N, C) constant array. A period is one
+call of :func:`_step_batch`, which loops over the plants and calls the single plant's own compiled
+period (``_step_held``: RK4 with n sub-steps or the adaptive pair), so every plant of a batch computes
+exactly what the single plant computes, bit for bit (tests/plant_nodes/test_hust_batch.py). The
+per-plant Python work of a period (argument checks, unboxing, the dispatch: about half of a single
+plant's 5-12 us) is paid once for the batch.
+
+A plant that diverges is put back to its last good state, frozen (later periods skip it) and reported
+by index in :attr:`HustBatch.diverged`; the others go on. :meth:`HustBatch.reset_plant` revives it.
+
+The batch covers the plant without valve dead time (the default and the paper's simulation): a dead
+time needs each plant's command history, the single plant's :class:`HustModel` runs it.
+
+:class:`HustBatchSensors` is the batch of :class:`~plant_nodes.sensors.hust.HustSensors`: per plant
+its own generator, seeded as the single plant's, the calibration errors drawn from it in the same
+order, and its noise drawn ahead in blocks of periods from that generator. A block of
+``standard_normal((B, 3))`` is the same stream as B calls of ``standard_normal(3)`` (NumPy's
+Generator draws its normals one after the other), so every plant's readings equal the single plant's
+bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numba import njit
+
+from msgs_bridge.errors import ParameterError
+from plant_nodes.errors import CommandError, PlantDivergedError
+from plant_nodes.models import hust, lugre
+from plant_nodes.models.hust import HustModel, HustParams
+from plant_nodes.sensors.analog import AnalogSensors, _measure
+from plant_nodes.sensors.hust import HustSensorParams
+
+NOISE_BLOCK = 256  # periods of noise drawn ahead per plant (one generator call per plant per block)
+TRUTH_NAMES = ("position", "velocity", "p1", "p2", "friction", "bristle")
+
+
+def check_batch_size(n: int, what: str) -> int:
+    """``n`` as a batch size: an integer of at least 1; ParameterError naming ``what`` otherwise."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ParameterError(f"{what}: the batch size must be an integer of at least 1 plant, got {n!r}")
+    return int(n)
+
+
+@njit(cache=True)
+def _step_batch(st: np.ndarray, u: np.ndarray, h: float, n: np.ndarray, const: np.ndarray,
+                run: np.ndarray, status: np.ndarray) -> None:
+    """One period of the plants with ``run`` set: the single plant's compiled period, plant by plant.
+
+    A plant whose step fails gets its status and its last good state back.
+    """
+    for i in range(st.shape[0]):
+        if not run[i]:
+            continue
+        row = st[i]
+        s = hust._step_held(row, u[i], h, n[i], const[i])
+        status[i] = s
+        if s != 0:
+            row[hust._ST_Y:hust._ST_GOOD] = row[hust._ST_GOOD:hust._ST_UEFF]
+
+
+@njit(cache=True)
+def _truth_batch(st: np.ndarray, const: np.ndarray, out: np.ndarray) -> None:
+    """Rows [x, v, p1, p2, friction, w] of every plant, as :meth:`HustModel.truth` computes them."""
+    for i in range(st.shape[0]):
+        c = const[i]
+        x, v, w = st[i, 0], st[i, 1], st[i, 4]
+        v1 = c[hust._V10] + c[hust._A1] * x
+        v2 = c[hust._V20] + c[hust._A2] * (c[hust._L] - x)
+        lg = c[hust._C_LG:hust._C_CTL]
+        wdot = lugre.bristle_rate(v, w, lg)
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = x, v, st[i, 2] / v1, st[i, 3] / v2
+        out[i, 4], out[i, 5] = lugre.friction_force(v, w, wdot, lg), w
+
+
+class HustBatch:
+    """N hust plants stepped together: ``step(u, h)`` with u of shape (N, 2), ``state``, ``truth()``.
+
+    ``params`` holds one :class:`HustParams` per plant; all share the period and have no valve dead time.
+    """
+
+    def __init__(self, params: Sequence[HustParams]) -> None:
+        params = list(params)
+        check_batch_size(len(params), "HustBatch")
+        self._period = params[0].period
+        models = [self._checked_model(i, p) for i, p in enumerate(params)]
+        width = max(m._const.size for m in models)
+        self._const = np.zeros((len(models), width))
+        self._st = np.zeros((len(models), hust._ST_SIZE))
+        self._n_rk4 = np.zeros(len(models), dtype=np.int64)
+        self._models: list[HustModel] = [None] * len(models)  # type: ignore[list-item]
+        for i, model in enumerate(models):
+            self._adopt(i, model)
+        self._active = np.ones(len(models), dtype=np.bool_)
+        self.status = np.zeros(len(models), dtype=np.int64)  # the last period's status per plant (0: ok)
+        self._t = np.zeros(len(models))
+        self._n_buffer = np.empty(len(models), dtype=np.int64)
+        self._truth = np.empty((len(models), len(TRUTH_NAMES)))
+
+    def _checked_model(self, i: int, p: HustParams) -> HustModel:
+        if not isinstance(p, HustParams):
+            raise ParameterError(f"HustBatch: plant {i}'s parameters must be HustParams, got {type(p).__name__}")
+        if p.period != self._period:
+            raise ParameterError(f"HustBatch: plant {i}'s period {p.period!r} s is not plant 0's {self._period!r} s "
+                                 "(a batch steps all plants by one period)")
+        if p.valves.dead_time > 0.0:
+            raise ParameterError(f"HustBatch: plant {i} has a valve dead time ({p.valves.dead_time!r} s); the "
+                                 "batch runs plants without one (use HustModel)")
+        return HustModel(p)
+
+    def _adopt(self, i: int, model: HustModel) -> None:
+        """Make ``model``'s state and constants rows of the batch (its views then read and write the batch)."""
+        if model._const.size > self._const.shape[1]:
+            raise ParameterError(f"HustBatch: plant {i}'s integrator ({model.params.integrator.method}) needs more "
+                                 "constants than the batch was built for; build the batch with it")
+        self._const[i] = 0.0
+        self._const[i, :model._const.size] = model._const
+        self._st[i] = model._st
+        model._st = self._st[i]
+        model._const = self._const[i, :model._const.size]
+        self._n_rk4[i] = model._n_rk4
+        self._models[i] = model
+
+    # -- the batch --------------------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self._models)
+
+    @property
+    def models(self) -> tuple[HustModel, ...]:
+        """The plants, each a HustModel reading and writing its row of the batch (reset, state, truth)."""
+        return tuple(self._models)
+
+    @property
+    def params(self) -> tuple[HustParams, ...]:
+        return tuple(m.params for m in self._models)
+
+    @property
+    def period(self) -> float:
+        return self._period
+
+    @property
+    def t(self) -> np.ndarray:
+        """Simulated time of each plant since its reset [s]."""
+        return self._t.copy()
+
+    @property
+    def diverged(self) -> np.ndarray:
+        """Indices of the plants frozen by a failed period (their last good state kept)."""
+        return np.flatnonzero(~self._active)
+
+    def reset(self, x0: float | Sequence[float] = 0.0) -> None:
+        """Every plant to rest at ``x0`` [m] (one value, or one per plant) at patm, and active again."""
+        starts = np.broadcast_to(np.asarray(x0, dtype=float), (len(self),))
+        for i in range(len(self)):
+            self.reset_plant(i, float(starts[i]))
+
+    def reset_plant(self, i: int, x0: float = 0.0, params: HustParams | None = None) -> None:
+        """Plant ``i`` to rest at ``x0`` [m] (with new ``params`` if given), active again."""
+        if params is not None:
+            self._adopt(i, self._checked_model(i, params))
+        self._models[i].reset(x0=x0)
+        self._active[i], self.status[i], self._t[i] = True, 0, 0.0
+
+    def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
+        """Advance every active plant (of ``mask``, if given) by ``h`` [s] with valve voltages ``u`` [V] held.
+
+        ``u`` has shape (N, 2); the rows of plants not stepped are not read. Returns the clamped
+        commands (N, 2) (a plant not stepped keeps its last). A plant that fails is frozen and listed in
+        :attr:`diverged` (:meth:`check` raises for it); CommandError for a command of the wrong
+        shape or a non-finite one (naming the plants), or a bad ``h``.
+        """
+        u = np.ascontiguousarray(u, dtype=float)
+        if u.shape != (len(self), 2):
+            raise CommandError(f"batch valve command must have shape ({len(self)}, 2) (u1, u2 per plant), "
+                               f"got shape {u.shape}")
+        run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
+        if not np.isfinite(u[run]).all():
+            bad = np.flatnonzero(run & ~np.isfinite(u).all(axis=1))
+            raise CommandError(f"batch valve command not finite for plants {bad.tolist()}")
+        if not (h > 0.0 and math.isfinite(h)):
+            raise CommandError(f"step h = {h!r} s must be positive and finite")
+        n = self._n_rk4
+        if h != self._period:
+            n = self._n_buffer
+            for i, m in enumerate(self._models):
+                n[i] = 0 if m._adaptive else m._substeps(h)
+        _step_batch(self._st, u, h, n, self._const, run, self.status)
+        failed = run & (self.status != 0)
+        self._active[failed] = False
+        self._t[run & ~failed] += h
+        return self._st[:, hust._ST_APPLIED:hust._ST_WORK].copy()
+
+    def check(self) -> None:
+        """PlantDivergedError naming the frozen plants, if any."""
+        bad = self.diverged
+        if bad.size:
+            raise PlantDivergedError(f"hust batch: plants {bad.tolist()} diverged (status "
+                                     f"{self.status[bad].tolist()}); each is frozen at its last good state")
+
+    @property
+    def state(self) -> np.ndarray:
+        """States [x [m], v [m/s], p1 [Pa], p2 [Pa], w [m]] of the plants, shape (N, 5) (a copy)."""
+        return self.truth_array()[:, [0, 1, 2, 3, 5]].copy()
+
+    def truth_array(self) -> np.ndarray:
+        """Rows [position, velocity, p1, p2, friction, bristle] (:data:`TRUTH_NAMES`); a view, rewritten per call."""
+        _truth_batch(self._st, self._const, self._truth)
+        return self._truth
+
+
+class HustBatchSensors:
+    """The sensors of N hust plants: ``sample(truth)`` with rows [x, ., p1, p2, ...] gives (N, 3) readings.
+
+    Plant i's generator is ``numpy.random.default_rng(params[i].seed)`` and its calibration errors are
+    drawn by the single plant's :class:`~plant_nodes.sensors.analog.AnalogSensors`, so its readings are
+    :class:`~plant_nodes.sensors.hust.HustSensors`' with the same parameters, bit for bit.
+    """
+
+    NAMES = ("position", "p1", "p2")
+
+    def __init__(self, params: Sequence[HustSensorParams], atmospheric_pressure: Sequence[float]) -> None:
+        params = list(params)
+        n = check_batch_size(len(params), "HustBatchSensors")
+        patm = np.asarray(atmospheric_pressure, dtype=float)
+        if patm.shape != (n,):
+            raise ParameterError(f"HustBatchSensors: atmospheric_pressure must have one value per plant ({n}), got "
+                                 f"shape {patm.shape}")
+        self._tables = np.empty((n, 10, 3))
+        self._std = np.zeros((n, 3))
+        self._rngs: list[np.random.Generator | None] = [None] * n
+        self._noise = np.zeros((n, NOISE_BLOCK, 3))
+        self._next = np.zeros(n, dtype=np.int64)
+        self._rows = np.arange(n)
+        for i, p in enumerate(params):
+            self.reset_plant(i, p, float(patm[i]))
+
+    def __len__(self) -> int:
+        return self._tables.shape[0]
+
+    def reset_plant(self, i: int, params: HustSensorParams, atmospheric_pressure: float) -> None:
+        """Plant ``i``'s sensors rebuilt from ``params``: generator seeded anew, calibration drawn, noise refilled."""
+        rng = np.random.default_rng(params.seed)
+        bank = AnalogSensors((params.position, params.pressure, params.pressure),
+                             calibration_error=params.calibration_error, noise=params.noise, rng=rng,
+                             gauge=(0.0, atmospheric_pressure, atmospheric_pressure))
+        self._tables[i] = bank._table
+        self._rngs[i] = rng if params.noise else None
+        self._std[i] = bank._noise_std if params.noise else 0.0
+        self._refill(i)
+
+    def _refill(self, i: int) -> None:
+        rng = self._rngs[i]
+        if rng is None:
+            self._noise[i] = 0.0
+        else:  # the single bank's noise_std * standard_normal(3), a block of periods at once
+            self._noise[i] = self._std[i] * rng.standard_normal((NOISE_BLOCK, 3))
+        self._next[i] = 0
+
+    def sample(self, truth: np.ndarray) -> np.ndarray:
+        """Readings [position [m], p1, p2 [Pa abs]] (N, 3) of rows [x, v, p1, p2, ...] (state or truth rows)."""
+        out = np.empty((len(self), 3))
+        _measure_batch(np.ascontiguousarray(truth[:, [0, 2, 3]]), self._noise, self._next, self._tables, out)
+        for i in np.flatnonzero(self._next == NOISE_BLOCK):
+            self._refill(int(i))
+        return out
+
+
+@njit(cache=True)
+def _measure_batch(values: np.ndarray, noise: np.ndarray, nxt: np.ndarray, tables: np.ndarray,
+                   out: np.ndarray) -> None:
+    """The single bank's chain per plant, with the plant's next noise row (then advanced)."""
+    for i in range(values.shape[0]):
+        _measure(values[i], noise[i, nxt[i]], tables[i], out[i])
+        nxt[i] += 1
