@@ -47,6 +47,7 @@ ENV_ID = "servo_rigs/{rig}-v0"
 SEED_LIMIT = 2**31  # a seed drawn by the environment's own generator (reset without a seed) is below this
 NOISE_OVERRIDES = ("sensors.noise", "sensors.calibration_error")  # sensor_noise turns on those the rig has
 SENSOR_SEED = "sensors.seed"
+VECTOR_ENTRY_POINTS = {"hust": "rig_experiments.gym_vector:make_vector_env"}  # the rigs with a batch form
 
 
 @dataclass(frozen=True)
@@ -307,11 +308,16 @@ class ControllerPolicy:
 
 
 def register_environments() -> None:
-    """``servo_rigs/<rig>-v0`` for every rig of the interface table (idempotent)."""
+    """``servo_rigs/<rig>-v0`` for every rig of the interface table (idempotent).
+
+    A rig with a batch form also gets a vector entry point (:mod:`rig_experiments.gym_vector`), which
+    ``gymnasium.make_vec`` then uses unless given another ``vectorization_mode``.
+    """
     for rig in rig_interfaces():
         env_id = ENV_ID.format(rig=rig)
         if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point="rig_experiments.gym_env:RigEnv", kwargs={"rig": rig})
+            gymnasium.register(id=env_id, entry_point="rig_experiments.gym_env:RigEnv", kwargs={"rig": rig},
+                               vector_entry_point=VECTOR_ENTRY_POINTS.get(rig))
 
 
 register_environments()

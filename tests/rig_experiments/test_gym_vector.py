@@ -1,0 +1,107 @@
+"""The hust vector environment on the batch form: each sub-environment equals RigEnv with its seeds and actions."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import gymnasium
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+
+from msgs_bridge.errors import ParameterError
+from rig_experiments.gym_env import RigEnv
+from rig_experiments.gym_vector import RigVectorEnv
+
+N_ENVS = 4
+# short episodes, so that the 130 steps cross two automatic resets; a drawn plant and noisy sensors per env
+OVERRIDES = {"episode": 0.05, "scenario": "mismatch", "sensor_noise": True}
+
+
+def _actions(n_steps: int) -> np.ndarray:
+    """Valve voltages (steps, envs, 2) moving the piston both ways, some beyond 0-5 V (clamped by the guard)."""
+    rng = np.random.default_rng(11)
+    return rng.uniform(-0.5, 5.5, (n_steps, N_ENVS, 2))
+
+
+@pytest.mark.parametrize("seed", [7, [3, 1, 4, 1]])
+def test_every_sub_environment_equals_rig_env(seed: int | list[int]) -> None:
+    vector = RigVectorEnv("hust", N_ENVS, overrides=OVERRIDES)
+    reference = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=OVERRIDES)
+                                                for _ in range(N_ENVS)])
+    observations, info = vector.reset(seed=seed)
+    expected, expected_info = reference.reset(seed=seed)
+    assert_array_equal(observations, expected)
+    assert_array_equal(info["seed"], expected_info["seed"])
+    ends = 0
+    for k, action in enumerate(_actions(130)):
+        got = vector.step(action)
+        want = reference.step(action)
+        for name, a, b in zip(("observation", "reward", "terminated", "truncated"), got[:4], want[:4], strict=True):
+            assert_array_equal(a, b, err_msg=f"{name} at step {k}")
+        for key in ("t", "k", "command"):
+            assert_array_equal(got[4][key], want[4][key], err_msg=f"info[{key!r}] at step {k}")
+        assert_array_equal(got[4]["truth"]["p1"], want[4]["truth"]["p1"])
+        if "seed" in want[4]:  # an automatic reset drew the plant under the sub-environment's next seed
+            assert_array_equal(got[4]["_seed"], want[4]["_seed"])
+            assert_array_equal(got[4]["seed"][got[4]["_seed"]], want[4]["seed"][want[4]["_seed"]])
+        ends += int(got[3].sum())
+    assert ends == 2 * N_ENVS  # every sub-environment truncated twice and reset after each
+    assert observations.shape == (N_ENVS, 7) and vector.observation_space.shape == (N_ENVS, 7)
+
+
+def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None:
+    vector = gymnasium.make_vec("servo_rigs/hust-v0", num_envs=3)
+    assert isinstance(vector.unwrapped, RigVectorEnv)
+    env = vector.unwrapped
+    env.reset(seed=0)
+    bad = env._plant(1)  # a far too long RK4 sub-step on a tiny chamber: plant 1 diverges
+
+    bad = replace(bad, integrator=replace(bad.integrator, max_substep=0.01),
+                  cylinder=replace(bad.cylinder, dead_volume_rod=1e-10))
+    env.batch.reset_plant(1, 0.3, bad)
+    env.batch.models[1].reset(0.3, 5e5, 1e5)
+    diverged = False
+    for _ in range(200):
+        _obs, _reward, terminated, _truncated, info = env.step(np.full((3, 2), 5.0))
+        if info["diverged"].any():
+            diverged = True
+            assert info["diverged"].tolist() == [False, True, False]
+            assert terminated.tolist() == [False, True, False]
+            break
+    assert diverged
+    _obs, reward, terminated, _truncated, info = env.step(np.full((3, 2), 2.5))
+    assert reward[1] == 0.0 and info["_seed"].tolist() == [False, True, False]  # reset on the next step
+    assert env.batch.diverged.size == 0
+
+
+@pytest.mark.parametrize(("build", "match"), [
+    (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
+    (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
+    (lambda: RigVectorEnv("zju", 2), "rig 'zju' has no batch form"),
+    (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
+])
+def test_bad_vector_environments_are_named(build: object, match: str) -> None:
+    with pytest.raises(ParameterError, match=match):
+        build()  # type: ignore[operator]
+
+
+@pytest.mark.parametrize(("call", "match"), [
+    (lambda env: env.step(np.full((3, 2), 2.5)), r"shape \(2, 2\)"),
+    (lambda env: env.step(np.array([[2.5, 2.5], [2.5, np.nan]])), r"not finite for sub-environments \[1\]"),
+    (lambda env: env.step("fast"), "must be"),
+    (lambda env: env.reset(seed=1.5), "seed must be"),
+    (lambda env: env.reset(seed=[1, 2, 3]), "3 seeds for 2 sub-environments"),
+    (lambda env: env.reset(seed=[1, -2]), "non-negative integer"),
+    (lambda env: env.reset(seed=0, options={"x0": 1}), "takes no options"),
+])
+def test_bad_actions_and_seeds_are_named(call: object, match: str) -> None:
+    env = RigVectorEnv("hust", 2)
+    env.reset(seed=0)
+    with pytest.raises(ParameterError, match=match):
+        call(env)  # type: ignore[operator]
+
+
+def test_step_before_reset_is_named() -> None:
+    with pytest.raises(ParameterError, match="before reset"):
+        RigVectorEnv("hust", 2).step(np.full((2, 2), 2.5))
