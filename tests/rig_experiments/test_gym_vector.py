@@ -14,8 +14,10 @@ from rig_experiments.gym_env import RigEnv
 from rig_experiments.gym_vector import RigVectorEnv
 
 N_ENVS = 4
-# short episodes, so that the 130 steps cross two automatic resets; a drawn plant and noisy sensors per env
-OVERRIDES = {"episode": 0.05, "scenario": "mismatch", "sensor_noise": True}
+# short episodes, so that the 130 steps cross two automatic resets; noisy sensors seeded per env and, with the
+# mismatch scenario, a plant drawn per env and reset (nominal: the plants stay, only the sensors are reseeded)
+MISMATCH = {"episode": 0.05, "scenario": "mismatch", "sensor_noise": True}
+NOMINAL = {"episode": 0.05, "sensor_noise": True}
 
 
 def _actions(n_steps: int) -> np.ndarray:
@@ -24,10 +26,10 @@ def _actions(n_steps: int) -> np.ndarray:
     return rng.uniform(-0.5, 5.5, (n_steps, N_ENVS, 2))
 
 
-@pytest.mark.parametrize("seed", [7, [3, 1, 4, 1]])
-def test_every_sub_environment_equals_rig_env(seed: int | list[int]) -> None:
-    vector = RigVectorEnv("hust", N_ENVS, overrides=OVERRIDES)
-    reference = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=OVERRIDES)
+@pytest.mark.parametrize(("seed", "overrides"), [(7, MISMATCH), ([3, 1, 4, 1], NOMINAL)])
+def test_every_sub_environment_equals_rig_env(seed: int | list[int], overrides: dict[str, object]) -> None:
+    vector = RigVectorEnv("hust", N_ENVS, overrides=overrides)
+    reference = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=overrides)
                                                 for _ in range(N_ENVS)])
     observations, info = vector.reset(seed=seed)
     expected, expected_info = reference.reset(seed=seed)

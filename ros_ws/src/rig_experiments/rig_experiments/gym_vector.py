@@ -49,6 +49,12 @@ def _hust_params(overrides: tuple[tuple[str, Any], ...]) -> HustParams:
     return load_hust_params(overrides=dict(overrides))
 
 
+@cache
+def _timing_is_ideal(rig: str, profile: str, io_timing: tuple[tuple[str, Any], ...]) -> bool:
+    """Whether ``rig``'s I/O timing of ``profile`` with ``io_timing`` overrides is the ideal one (cached)."""
+    return _is_ideal(load_io_timing(rig, None, dict(io_timing), profile))
+
+
 def _is_ideal(timing: IoTimingParams) -> bool:
     return (timing.clock == "hardware" and timing.sample_offset == 0.0 and timing.command_delay == 0.0
             and timing.jitter == "none")
@@ -99,7 +105,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         p = self.params
         draw = draw_choice(self.rig_name, ScenarioChoice(p.scenario, seed, p.scenario_scale))
         profile = "rig" if draw.io_timing_profile == "rig" else p.io_timing_profile
-        if not _is_ideal(load_io_timing(self.rig_name, None, draw.io_timing, profile)):
+        if not _timing_is_ideal(self.rig_name, profile, tuple(sorted(draw.io_timing.items()))):
             raise ParameterError(f"RigVectorEnv: the batch form runs the ideal I/O timing only, got profile "
                                  f"'{profile}' (scenario '{p.scenario}'); use SyncVectorEnv over RigEnv for it")
         sensors = self.template._sensor_parameters or frozenset()
@@ -169,21 +175,24 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         clamped = np.minimum(np.maximum(command, self._low), self._high)
         if self._dac_step:
             clamped = self._low + np.rint((clamped - self._low) / self._dac_step) * self._dac_step
-        self._command[stepping] = clamped[stepping]
         drawn = np.zeros(self.num_envs, dtype=np.int64)
-        for i in np.flatnonzero(resetting):
-            drawn[i] = self._reset_env(int(i), None)
-        before = self.batch.diverged
-        self.batch.step(self._command, self.period, stepping)
-        diverged = np.zeros(self.num_envs, dtype=np.bool_)
-        diverged[np.setdiff1d(self.batch.diverged, before)] = True
-        self._k[stepping & ~diverged] += 1
+        if resetting.any():
+            self._command[stepping] = clamped[stepping]
+            for i in np.flatnonzero(resetting):
+                drawn[i] = self._reset_env(int(i), None)
+            self.batch.step(self._command, self.period, stepping)
+        else:
+            self._command = clamped
+            self.batch.step(clamped, self.period)
+        diverged = self.batch.failed
+        self._k += ~resetting & ~diverged
         observation, truth = self._observe()
         outside = self._outside_travel(observation) | diverged
-        reward = np.where(outside, self._reward(observation) - self.params.reward.leave_travel_penalty,
-                          self._reward(observation))
+        reward = self._reward(observation)
+        reward[outside] -= self.params.reward.leave_travel_penalty
         truncated = (self._k >= self.max_steps) & ~outside
-        reward[resetting], outside[resetting], truncated[resetting] = 0.0, False, False
+        if resetting.any():
+            reward[resetting], outside[resetting], truncated[resetting] = 0.0, False, False
         self._autoreset = outside | truncated
         return observation, reward, outside, truncated, self._info(truth, drawn, resetting, diverged)
 
@@ -198,8 +207,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         if command.shape != self.action_space.shape:
             raise ParameterError(f"actions of rig '{self.rig_name}' must have shape {self.action_space.shape} "
                                  f"({', '.join(names)} per sub-environment), got shape {command.shape}")
-        bad = np.flatnonzero(stepping & ~np.isfinite(command).all(axis=1))
-        if bad.size:
+        bad = np.flatnonzero(stepping & ~np.isfinite(command).all(axis=1)) if not np.isfinite(command).all() else ()
+        if len(bad):
             raise ParameterError(f"actions of rig '{self.rig_name}' not finite for sub-environments {bad.tolist()}")
         return command
 
@@ -231,7 +240,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
 
     def _info(self, truth: np.ndarray, drawn: np.ndarray, reset: np.ndarray, diverged: np.ndarray) -> dict[str, Any]:
         """RigEnv's info as arrays over the sub-environments; ``seed`` (with its ``_seed`` mask) where one reset."""
-        info: dict[str, Any] = {"t": np.array([step_time_ns(int(k), self.period) / 1e9 for k in self._k]),
+        t = np.rint(self._k * self.period * 1e9) / 1e9  # step_time_ns(k, period) / 1e9, as RigEnv's time_s
+        info: dict[str, Any] = {"t": t,
                                 "k": self._k.copy(), "command": self._command.copy(),
                                 "truth": {name: truth[:, j] for j, name in enumerate(TRUTH_NAMES)},
                                 "diverged": diverged}

@@ -68,6 +68,7 @@ Sources
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -435,12 +436,19 @@ def _pack_pair(method: str) -> np.ndarray:
     return np.vstack([a, b, b - b_hat, a.sum(axis=1)])
 
 
+@functools.cache
+def _method_damping_interval(method: str) -> float:
+    """:func:`damping_interval` of a pair, computed once (a root search of 40 ms; models are built per reset)."""
+    a, b, _, _ = PAIRS[method]()
+    return damping_interval(a, b)
+
+
 def _pack_control(p: IntegratorParams) -> np.ndarray:
-    a, b, _, q = PAIRS[p.method]()
+    q = PAIRS[p.method]()[3]
     out = np.empty(_CTL_SIZE)
     out[[_RTOL, _ATOL_X, _ATOL_V, _ATOL_P, _ATOL_W]] = (p.rtol, p.atol_position, p.atol_velocity,
                                                         p.atol_pressure, p.atol_bristle)
-    out[_ZCAP] = p.stiff_fraction * damping_interval(a, b)
+    out[_ZCAP] = p.stiff_fraction * _method_damping_interval(p.method)
     out[_EXPO] = 1.0 / (q + 1.0)
     return out
 

@@ -79,6 +79,13 @@ def _truth_batch(st: np.ndarray, const: np.ndarray, out: np.ndarray) -> None:
         out[i, 4], out[i, 5] = lugre.friction_force(v, w, wdot, lg), w
 
 
+_PLANT_GROUPS = ("period", "cylinder", "pneumatics", "valves", "lugre", "integrator")  # all but the sensors
+
+
+def _same_plant(a: HustParams, b: HustParams) -> bool:
+    return all(getattr(a, name) == getattr(b, name) for name in _PLANT_GROUPS)
+
+
 class HustBatch:
     """N hust plants stepped together: ``step(u, h)`` with u of shape (N, 2), ``state``, ``truth()``.
 
@@ -99,6 +106,7 @@ class HustBatch:
             self._adopt(i, model)
         self._active = np.ones(len(models), dtype=np.bool_)
         self.status = np.zeros(len(models), dtype=np.int64)  # the last period's status per plant (0: ok)
+        self.failed = np.zeros(len(models), dtype=np.bool_)
         self._t = np.zeros(len(models))
         self._n_buffer = np.empty(len(models), dtype=np.int64)
         self._truth = np.empty((len(models), len(TRUTH_NAMES)))
@@ -163,7 +171,10 @@ class HustBatch:
     def reset_plant(self, i: int, x0: float = 0.0, params: HustParams | None = None) -> None:
         """Plant ``i`` to rest at ``x0`` [m] (with new ``params`` if given), active again."""
         if params is not None:
-            self._adopt(i, self._checked_model(i, params))
+            if _same_plant(params, self._models[i].params):
+                self._models[i].params = params  # only the sensors differ: the plant's constants stand
+            else:
+                self._adopt(i, self._checked_model(i, params))
         self._models[i].reset(x0=x0)
         self._active[i], self.status[i], self._t[i] = True, 0, 0.0
 
@@ -180,7 +191,7 @@ class HustBatch:
             raise CommandError(f"batch valve command must have shape ({len(self)}, 2) (u1, u2 per plant), "
                                f"got shape {u.shape}")
         run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
-        if not np.isfinite(u[run]).all():
+        if not np.isfinite(u).all() and not np.isfinite(u[run]).all():
             bad = np.flatnonzero(run & ~np.isfinite(u).all(axis=1))
             raise CommandError(f"batch valve command not finite for plants {bad.tolist()}")
         if not (h > 0.0 and math.isfinite(h)):
@@ -192,6 +203,7 @@ class HustBatch:
                 n[i] = 0 if m._adaptive else m._substeps(h)
         _step_batch(self._st, u, h, n, self._const, run, self.status)
         failed = run & (self.status != 0)
+        self.failed = failed  # the plants that failed in this period (frozen from now on)
         self._active[failed] = False
         self._t[run & ~failed] += h
         return self._st[:, hust._ST_APPLIED:hust._ST_WORK].copy()
