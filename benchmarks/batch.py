@@ -1,0 +1,175 @@
+"""Aggregate real-time factor of the hust batch form beside the single-plant loop, in one process, on one core.
+
+Loops, each over ``--seconds`` of rig time, alternated for ``--rounds`` rounds, best round kept:
+
+- ``single``: one HustModel + HustSensors, stepped period by period (what the in-process loop pays per plant);
+- ``batch`` N: one HustBatch + HustBatchSensors of N plants (N in ``--sizes``), one compiled call per period;
+- ``vector`` N: RigVectorEnv.step over N sub-environments (the batch plus command path, reward, info);
+- ``sync`` N (N = ``--sync-size``): gymnasium's SyncVectorEnv over N RigEnv, for comparison.
+
+Every plant has its own parameters (the ``mismatch`` scenario drawn under its index) and its own sensor
+seed, with sensor noise on. Each period a proportional law written as array code (the batch's form of
+a law) turns the position reading into the two valve voltages, u = 2.5 -+ kp (r - y), for the sine of
+config/gym_env.yaml. Figures per integrator (``--methods``; rk4 is the default): wall time per period,
+per plant-step, and the aggregate real-time factor N * rig time / wall time (one process: one core).
+
+    python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from machine import machine_description, write_figures
+
+from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
+from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.scenarios import ScenarioChoice, draw_choice
+from plant_nodes.sensors.hust import HustSensors
+from rig_experiments.gym_env import RigEnv
+from rig_experiments.gym_vector import RigVectorEnv
+
+RESULTS = Path(__file__).resolve().parent / "results" / "batch.json"
+TARGET_AGGREGATE = 10_000.0  # issue 20 item 2: x real time in aggregate per core, a few hundred plants
+KP = 20.0  # V/m: 0.1 m of error opens each valve by 2 V (the benchmark's law; not a paper controller)
+NULL = 2.5
+WARM_UP_PERIODS = 20
+SINE = (0.15, 0.1, 0.5)  # offset (m), amplitude (m), frequency (Hz): config/gym_env.yaml's hust reference
+
+
+def plant_params(n: int, method: str) -> list[HustParams]:
+    """n plants: plant i drawn by the mismatch scenario under seed i, sensor seed i, noise on."""
+    plants = []
+    for i in range(n):
+        draw = draw_choice("hust", ScenarioChoice("mismatch", i, 1.0))
+        plants.append(load_hust_params(overrides={**draw.overrides, "integrator.method": method,
+                                                  "sensors.noise": True, "sensors.seed": i}))
+    return plants
+
+
+def reference(period: float, n: int) -> np.ndarray:
+    t = np.arange(n + 1) * period
+    offset, amplitude, frequency = SINE
+    return offset + amplitude * np.sin(2.0 * np.pi * frequency * t)
+
+
+def single_loop(params: HustParams, r: np.ndarray) -> float:
+    """Seconds for len(r) - 1 periods of one plant and its sensors with the law."""
+    model, sensors = HustModel(params), HustSensors(params.sensors, params.pneumatics.atmospheric_pressure)
+    h = params.period
+    u = np.empty(2)
+    start = time.perf_counter()
+    for k in range(len(r) - 1):
+        y = sensors.sample(model.truth())["position"]
+        e = KP * (r[k] - y)
+        u[0], u[1] = NULL + e, NULL - e
+        model.step(u, h)
+    return time.perf_counter() - start
+
+
+def batch_loop(params: list[HustParams], r: np.ndarray) -> float:
+    """Seconds for len(r) - 1 periods of the batch and its sensors with the law as array code."""
+    batch = HustBatch(params)
+    sensors = HustBatchSensors([p.sensors for p in params], [p.pneumatics.atmospheric_pressure for p in params])
+    h = params[0].period
+    u = np.empty((len(params), 2))
+    start = time.perf_counter()
+    for k in range(len(r) - 1):
+        y = sensors.sample(batch.truth_array())[:, 0]
+        e = KP * (r[k] - y)
+        u[:, 0], u[:, 1] = NULL + e, NULL - e
+        batch.step(u, h)
+    if batch.diverged.size:
+        raise RuntimeError(f"plants {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def env_loop(env: gymnasium.vector.VectorEnv, n: int) -> float:
+    """Seconds for n steps of a vector environment with the law on its observations (sensors, then reference)."""
+    observation, _info = env.reset(seed=0)
+    u = np.empty((env.num_envs, 2))
+    start = time.perf_counter()
+    for _ in range(n):
+        e = KP * (observation[:, 3] - observation[:, 0])
+        u[:, 0], u[:, 1] = NULL + e, NULL - e
+        observation, *_ = env.step(u)
+    return time.perf_counter() - start
+
+
+def figures(wall: float, n_plants: int, n_periods: int, period: float) -> dict[str, float]:
+    return {"plants": n_plants, "us_per_period": round(wall / n_periods * 1e6, 2),
+            "us_per_plant_step": round(wall / n_periods / n_plants * 1e6, 3),
+            "aggregate_real_time_factor": round(n_plants * n_periods * period / wall, 1)}
+
+
+def measure(method: str, seconds: float, rounds: int, sizes: list[int], sync_size: int) -> dict[str, object]:
+    plants = plant_params(max(sizes), method)
+    period = plants[0].period
+    n = round(seconds / period)
+    r = reference(period, n)
+    episode = {"episode": 2 * seconds, "scenario": "mismatch", "sensor_noise": True}
+    plant = {"integrator.method": method}
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {
+        "single": (1, lambda m: single_loop(plants[0], r[:m + 1]))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: batch_loop(plants[:s], r[:m + 1]))
+    for size in sizes:
+        vector = RigVectorEnv("hust", size, overrides=episode, plant_overrides=plant)
+        cases[f"vector_{size}"] = (size, lambda m, v=vector: env_loop(v, m))
+    if sync_size:
+        sync = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=episode, plant_overrides=plant)
+                                               for _ in range(sync_size)])
+        cases[f"sync_{sync_size}"] = (sync_size, lambda m: env_loop(sync, m))
+    for _size, run in cases.values():
+        run(WARM_UP_PERIODS)  # numba's compiled code loaded, caches and branch predictors warm
+    best: dict[str, float] = {}
+    for _ in range(rounds):
+        for name, (_size, run) in cases.items():
+            best[name] = min(best.get(name, np.inf), run(n))
+    out: dict[str, object] = {"method": method, "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seconds", type=float, default=1.0, help="rig time per loop (s)")
+    parser.add_argument("--rounds", type=int, default=2, help="rounds of all loops, alternated; best kept")
+    parser.add_argument("--sizes", default="1,10,100,300", help="comma-separated batch sizes")
+    parser.add_argument("--sync-size", type=int, default=10, help="SyncVectorEnv size for comparison (0: none)")
+    parser.add_argument("--methods", default="rk4,dopri5", help="comma-separated integrator methods")
+    parser.add_argument("--out", type=Path, default=RESULTS)
+    args = parser.parse_args()
+    try:
+        sizes = [int(s) for s in args.sizes.split(",")]
+    except ValueError:
+        parser.error(f"--sizes must be comma-separated integers, got {args.sizes!r}")
+    if any(s < 1 for s in sizes) or args.seconds <= 0.0 or args.rounds < 1 or args.sync_size < 0:
+        parser.error("--sizes must be >= 1, --seconds > 0, --rounds >= 1, --sync-size >= 0")
+    machine = machine_description()
+    results = []
+    for method in args.methods.split(","):
+        result = measure(method, args.seconds, args.rounds, sizes, args.sync_size)
+        results.append(result)
+        for name, row in result.items():
+            if isinstance(row, dict):
+                print(f"{method:6s} {name:11s} {row['us_per_period']:9.1f} us/period  "
+                      f"{row['us_per_plant_step']:7.2f} us/plant-step  {row['aggregate_real_time_factor']:8.1f}x")
+    write_figures({"benchmark": "batch", "machine": machine, "seconds": args.seconds, "rounds": args.rounds,
+                   "target_aggregate_real_time_factor": TARGET_AGGREGATE, "load_average_end": list(os.getloadavg()),
+                   "methods": results}, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
