@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
@@ -94,11 +96,17 @@ def test_bad_input_is_named() -> None:
         HustBatchSensors([], [])
     with pytest.raises(ParameterError, match="one value per plant"):
         HustBatchSensors([p.sensors, p.sensors], [PATM])
+    with pytest.raises(ParameterError, match=r"plant 1's sensors.seed must be a non-negative integer, got 1.5"):
+        HustBatchSensors([p.sensors, replace(p.sensors, seed=1.5)], [PATM, PATM])
     with pytest.raises(ParameterError, match="period"):
         HustBatch([p, load_hust_params(overrides={"period": 0.001})])
     with pytest.raises(ParameterError, match="dead time"):
         HustBatch([load_hust_params(overrides={"valves.dead_time": 0.005})])
     batch = HustBatch([p, p])
+    with pytest.raises(ParameterError, match=r"one position or one per plant \(2\), got shape \(3,\)"):
+        batch.reset([0.0, 0.1, 0.2])
+    with pytest.raises(ParameterError, match="plant 1's parameters must be HustParams"):
+        HustBatch([p, {"cylinder.mass": 1.0}])  # type: ignore[list-item]
     with pytest.raises(CommandError, match=r"shape \(2, 2\)"):
         batch.step(np.zeros((3, 2)), p.period)
     with pytest.raises(CommandError, match=r"plants \[1\]"):

@@ -48,6 +48,7 @@ def test_every_sub_environment_equals_rig_env(seed: int | list[int], overrides: 
             assert_array_equal(got[4]["_seed"], want[4]["_seed"])
             assert_array_equal(got[4]["seed"][got[4]["_seed"]], want[4]["seed"][want[4]["_seed"]])
         ends += int(got[3].sum())
+        assert vector.observation_space.contains(got[0])
     assert ends == 2 * N_ENVS  # every sub-environment truncated twice and reset after each
     assert observations.shape == (N_ENVS, 7) and vector.observation_space.shape == (N_ENVS, 7)
 

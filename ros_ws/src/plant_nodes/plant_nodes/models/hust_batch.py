@@ -164,7 +164,11 @@ class HustBatch:
 
     def reset(self, x0: float | Sequence[float] = 0.0) -> None:
         """Every plant to rest at ``x0`` [m] (one value, or one per plant) at patm, and active again."""
-        starts = np.broadcast_to(np.asarray(x0, dtype=float), (len(self),))
+        starts = np.asarray(x0, dtype=float)
+        if starts.shape not in ((), (len(self),)):
+            raise ParameterError(f"HustBatch.reset: x0 must be one position or one per plant ({len(self)}), got "
+                                 f"shape {starts.shape}")
+        starts = np.broadcast_to(starts, (len(self),))
         for i in range(len(self)):
             self.reset_plant(i, float(starts[i]))
 
@@ -257,6 +261,10 @@ class HustBatchSensors:
 
     def reset_plant(self, i: int, params: HustSensorParams, atmospheric_pressure: float) -> None:
         """Plant ``i``'s sensors rebuilt from ``params``: generator seeded anew, calibration drawn, noise refilled."""
+        seed = params.seed
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ParameterError(f"HustBatchSensors: plant {i}'s sensors.seed must be a non-negative integer, "
+                                 f"got {seed!r}")
         rng = np.random.default_rng(params.seed)
         bank = AnalogSensors((params.position, params.pressure, params.pressure),
                              calibration_error=params.calibration_error, noise=params.noise, rng=rng,
