@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any
 
 import gymnasium
@@ -41,11 +41,13 @@ from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from rig_experiments.gym_env import NOISE_OVERRIDES, SEED_LIMIT, SENSOR_SEED, EnvParams, RigEnv, check_seed
 
 BATCH_RIGS = ("hust",)
+PARAMS_CACHE_SIZE = 1024  # parameter sets kept for automatic resets
 
 
-@cache
+@lru_cache(maxsize=PARAMS_CACHE_SIZE)
 def _hust_params(overrides: tuple[tuple[str, Any], ...]) -> HustParams:
-    """The plant parameters of dotted ``overrides`` (cached: an automatic reset costs a lookup, not a YAML read)."""
+    """The plant parameters of dotted ``overrides`` (cached: an automatic reset of the nominal plant costs a
+    lookup, not a 10 ms YAML read; bounded, as a drawn scenario gives every seed its own parameters)."""
     return load_hust_params(overrides=dict(overrides))
 
 
