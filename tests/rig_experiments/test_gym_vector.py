@@ -44,6 +44,7 @@ def test_every_sub_environment_equals_rig_env(seed: int | list[int], overrides: 
         for key in ("t", "k", "command"):
             assert_array_equal(got[4][key], want[4][key], err_msg=f"info[{key!r}] at step {k}")
         assert_array_equal(got[4]["truth"]["p1"], want[4]["truth"]["p1"])
+        assert_array_equal(got[4]["clamped"], want[4].get("_command_message", np.zeros(N_ENVS, dtype=bool)))
         if "seed" in want[4]:  # an automatic reset drew the plant under the sub-environment's next seed
             assert_array_equal(got[4]["_seed"], want[4]["_seed"])
             assert_array_equal(got[4]["seed"][got[4]["_seed"]], want[4]["seed"][want[4]["_seed"]])

@@ -96,6 +96,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         self._k = np.zeros(self.num_envs, dtype=np.int64)
         self._started = False
         self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        self._clamped = np.zeros(self.num_envs, dtype=np.bool_)
         self._command = np.tile(self._safe, (self.num_envs, 1))
         base = [self._plant(0)] * self.num_envs
         self.batch = HustBatch(base)
@@ -150,6 +151,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         drawn = np.array([self._reset_env(i, s) for i, s in enumerate(seeds)], dtype=np.int64)
         self._started = True
         self._autoreset[:] = False
+        self._clamped[:] = False
         observation, truth = self._observe()
         return observation, self._info(truth, drawn, np.ones(self.num_envs, dtype=np.bool_),
                                        np.zeros(self.num_envs, dtype=np.bool_))
@@ -175,6 +177,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         stepping = ~resetting
         command = self._checked_actions(actions, stepping)
         clamped = np.minimum(np.maximum(command, self._low), self._high)
+        self._clamped = (clamped != command).any(axis=1) & stepping  # where RigEnv's info has a command_message
         if self._dac_step:
             clamped = self._low + np.rint((clamped - self._low) / self._dac_step) * self._dac_step
         drawn = np.zeros(self.num_envs, dtype=np.int64)
@@ -246,7 +249,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         info: dict[str, Any] = {"t": t,
                                 "k": self._k.copy(), "command": self._command.copy(),
                                 "truth": {name: truth[:, j] for j, name in enumerate(TRUTH_NAMES)},
-                                "diverged": diverged}
+                                "diverged": diverged, "clamped": self._clamped.copy()}
         if reset.any():
             info["seed"], info["_seed"] = drawn, reset.copy()
         return info
