@@ -24,7 +24,12 @@ from msgs_bridge.errors import ParameterError
 T = TypeVar("T")
 
 
-class _Yaml12FloatLoader(yaml.SafeLoader):
+# libyaml's parser where PyYAML was built with it: 9x faster on the packages' 40 parameter files (31 against
+# 290 ms, the same documents), which a drawn scenario reads on every reset; the resolvers below stay Python.
+_SafeLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _Yaml12FloatLoader(_SafeLoader):  # type: ignore[misc, valid-type]
     """PyYAML's safe loader, but reading ``5e-7`` and ``1e5`` as floats as YAML 1.2 (and rcl) do.
 
     PyYAML follows YAML 1.1, where a float needs a dot and a signed exponent, so ``5e-7`` would
