@@ -346,3 +346,23 @@ def test_defaults_are_the_papers(params: ZjuParams) -> None:
     assert lg.positive.coulomb_force == pytest.approx(48.0) and lg.positive.static_force == pytest.approx(64.0)
     assert not params.sensors.noise and not params.sensors.calibration_error
     assert not params.valve.spool_dynamics  # the paper neglects the spool (S2); scenario "rig_spool" has it
+
+
+def test_set_state_puts_the_plant_in_a_state_and_steps_on_from_it_as_from_that_state_reached(
+        params: ZjuParams) -> None:
+    reached = ZjuModel(params)
+    reached.reset(-0.05, 5.0e5, 4.0e5)
+    for _ in range(200):
+        reached.step(np.array([6.5]), params.period)
+    assert abs(reached.state[1]) > 0.01 and reached.state[4] != 0.0  # sliding, bristles deflected
+    placed = ZjuModel(params)
+    placed.set_state(reached.state)
+    assert_allclose(placed.state, reached.state, rtol=1e-15)
+    for model in (reached, placed):
+        for _ in range(50):
+            model.step(np.array([3.0]), params.period)
+    assert_allclose(placed.state, reached.state, rtol=1e-9, atol=1e-12)
+    for bad in ([0.1, 0.0, 5e5, 4e5], [0.3, 0.0, 5e5, 4e5, 0.0], [0.1, 0.0, -1.0, 4e5, 0.0],
+                [0.1, 0.0, 5e5, 0.0, 0.0], [0.1, np.nan, 5e5, 4e5, 0.0]):
+        with pytest.raises(ValueError, match="state"):
+            placed.set_state(np.array(bad))

@@ -475,6 +475,23 @@ class ZjuModel:
         self._applied = self.params.valve.null_voltage
         self._t = 0.0
 
+    def set_state(self, state: np.ndarray) -> None:
+        """Put the plant in the public state [x [m], v [m/s], pa [Pa], pb [Pa], z [m]] without a reset.
+
+        For prediction-error identification (:mod:`rig_experiments.identification`): a simulation
+        re-initialised from measurements at the start of each window. Time, the spool state and the
+        balance accumulators (enthalpy, work, heat, valve mass) go on as they were.
+        """
+        s = np.asarray(state, dtype=float)
+        half = 0.5 * self.params.cylinder.stroke
+        if s.shape != (5,) or not np.all(np.isfinite(s)):
+            raise ValueError(f"state must be 5 finite numbers [x, v, pa, pb, z], got {state!r}")
+        if not (-half <= s[0] <= half and s[2] > 0.0 and s[3] > 0.0):
+            raise ValueError(f"state {s!r}: x must lie in [{-half!r}, {half!r}] m and the pressures be positive")
+        va, vb = self.volumes(float(s[0]))
+        self._y[[0, 1, 2, 3, 4]] = s[0], s[1], s[2] * va, s[3] * vb, s[4]
+        self._last_good[:] = self._y
+
     def step(self, u: np.ndarray, h: float) -> np.ndarray:
         """Advance by ``h`` [s] with the valve voltage ``u`` = [u] [V] held; returns the clamped command.
 
