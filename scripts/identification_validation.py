@@ -26,7 +26,7 @@ from msgs_bridge.errors import ParameterError
 from rig_experiments.experiment import ExperimentSpec
 from rig_experiments.identification.config import load_identification_params
 from rig_experiments.identification.identify import UnsupportedRigError, check_supported
-from rig_experiments.identification.validation import summary_markdown, validate_seed
+from rig_experiments.identification.validation import known_overrides, summary_markdown, validate_seed
 from rig_experiments.outputs import output_directory
 
 RUN_EXPERIMENT = Path(__file__).resolve().parent / "run_experiment.py"
@@ -42,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_supported(args.rig)
         params = load_identification_params(args.rig)
+        known = known_overrides(params.validation_plant_overrides)
     except (ParameterError, UnsupportedRigError, LookupError) as exc:
         print(f"identification_validation: {exc}", file=sys.stderr)
         return 2
@@ -53,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as scratch:
         runs = args.runs or Path(scratch)
         results = [validate_seed(args.rig, seed, args.out / f"seed_{seed}", runs / f"seed_{seed}", spec_of,
-                                 params.experiment, params.validation_experiment) for seed in args.seeds]
+                                 params.experiment, params.validation_experiment, known) for seed in args.seeds]
     text = summary_markdown(results)
     (args.out / "summary.md").write_text(text)
     (args.out / "summary.json").write_text(json.dumps(

@@ -125,7 +125,7 @@ def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
 
 
 def test_rigs_not_supported_yet_and_unknown_rigs_are_refused(capsys, tmp_path: Path) -> None:
-    for rig in ("zju", "two_link", "sandia"):
+    for rig in ("two_link", "sandia"):
         code, err = cli(capsys, tmp_path, "--rig", rig, "--out", tmp_path / "out")
         assert code == 2 and f"not supported for rig '{rig}' yet" in err
     code, err = cli(capsys, tmp_path, "--rig", "nosuch", "--out", tmp_path / "out")
@@ -244,3 +244,13 @@ def test_a_bag_with_missing_samples_or_the_wrong_rate_is_refused(bags, capsys, t
     bag = copy_bag(bags["fit"], tmp_path / "half", lose=("/hust/pressure/chamber1", range(1, 10**6, 2)))
     code, err = cli(capsys, bag, "--rig", "hust", "--out", tmp_path / "out")
     assert code == 2 and "topic /hust/pressure/chamber1 is sampled every 2.32 ms, the rig's period is 1.16 ms" in err
+
+
+def test_a_hust_bag_given_as_zju_is_refused(bags, capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, bags["fit"], "--rig", "zju", "--out", tmp_path / "out")
+    assert code == 2 and "is a run of rig 'hust', not of 'zju'" in err
+    # without its run metadata (a real rig's bag), the zju topics it lacks are named
+    metadata = {k: v for k, v in open_bag(bags["fit"] / "bag").run_metadata.items() if k not in ("rig", "namespace")}
+    bag = copy_bag(bags["fit"], tmp_path / "bag", metadata=metadata)
+    code, err = cli(capsys, bag, "--rig", "zju", "--out", tmp_path / "out")
+    assert code == 2 and "lacks the topics" in err and "/zju/pressure/chamber_a" in err

@@ -1,6 +1,7 @@
 # Identification from a bag (scripts/identify.py, rig_experiments.identification; docs/identification.md).
 # One section per supported rig. Source keys: H = plant_nodes/config/hust.yaml (its comments), S =
-# plant_nodes/config/scenarios.yaml (the mismatch ranges), D = derived here, A = a choice of this tool.
+# plant_nodes/config/scenarios.yaml (the mismatch ranges), D = derived here, A = a choice of this tool,
+# Z = plant_nodes/config/zju.yaml (its comments).
 # Every key is required. Bounds are factors on the starting value (the rig's YAML with --plant-overrides).
 hust_identification:
   ros__parameters:
@@ -14,6 +15,9 @@ hust_identification:
     # The other trajectory of the validation (scripts/identification_validation.py): steps instead of the sine.
     validation_experiment: [--controller, mss_lugre, --reference, multistep, --targets, "0.1", "0.2", "0.12", "0.18",
                             --times, "0", "1", "2", "3", --duration, "4"]
+    # Plant parameters both validation runs pin after the mismatch draw, and the fit is given as known (a YAML
+    # mapping, as --plant-overrides): none for hust.
+    validation_plant_overrides: "{}"
     window_samples: 40            # samples per prediction window: the simulation restarts from the measured x, p1,
                                   # p2 every 40 samples = 46 ms, long enough for a 5 N friction error to move the
                                   # piston by ~5 mm, short enough not to drift (A)
@@ -22,11 +26,14 @@ hust_identification:
     command_delay_samples: 0      # samples between a command's stamp and the period it acts over: 0 = the command
                                   # of sample k drives [t_k, t_k+1), the lock-step emulator's ideal timing (A)
     window_velocity_bound: 3.0    # m/s; bound of each window's fitted start velocity (3x the MSS laws' 1 m/s, A)
+    node_bound: 20.0              # scales; a measured window start within 20 of its reading (hust's nodes, its
+                                  # start velocities, are not measured: unused)
     velocity_filter:              # first guess of the window-start velocities: Savitzky-Golay derivative of x
       samples: 31                 # samples (odd): 36 ms; at 0.146 mm noise about 2.5 mm/s of velocity noise (D)
       order: 2                    # polynomial order
     scales:                       # expected residual of each signal, to weigh them in the fit
       position: 1.5e-4            # m; about the sensor's noise and one ADC code (H: 0.146 mm)
+      velocity: 1.0e-2            # m/s; hust has no velocity sensor: unused (a required key of every section)
       pressure: 1.0e+3            # Pa; about the noise and one code (H: 600 Pa, 1.22 kPa per code)
     confidence: 0.95              # 1; level of the reported intervals
     # The intervals are (J^T J)^-1 s^2 from the Jacobian at the optimum, each signal weighted by its own residual
@@ -55,3 +62,55 @@ hust_identification:
               valves.coefficient_supply, valves.coefficient_exhaust, cylinder.mass]
       low: [0.2, 0.05, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.3, 0.3, 0.5]
       high: [5.0, 20.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 3.0, 3.0, 3.0]
+
+zju_identification:
+  ros__parameters:
+    # The identification experiment (identify.py --rig zju --experiment prints it): run_experiment.py options.
+    # C2 (ARC with static friction compensation, Meng 2014) tracking a centred 0.5 Hz, 0.1 m sine: the
+    # carriage crosses the stroke at up to 0.31 m/s and reverses twice a second at low velocity.
+    experiment: [--controller, c2, --reference, centred_sine, --offset, "0", --amplitude, "0.1", --frequency, "0.5",
+                 --duration, "4"]
+    # The other trajectory of the validation (scripts/identification_validation.py): a faster, smaller sine.
+    validation_experiment: [--controller, c2, --reference, centred_sine, --offset, "0.05", --amplitude, "0.05",
+                            --frequency, "1.0", --duration, "3"]
+    # The mismatch scenario also draws a constant load force FL (+-10 N, S). It enters Eq. 1 as friction's
+    # offset and, with a positive-only fit (z = log(theta / theta_start)), cannot be fitted from FL = 0: the
+    # validation runs pin it at the YAML's 0 (a rig's known load: none on the rig, Z) and the fit is told so.
+    validation_plant_overrides: "{load.external_force: 0.0}"
+    window_samples: 40            # samples per prediction window: 40 ms at 1 ms (A)
+    substeps: 8                   # RK4 sub-steps per period in the fit: the plant's own 8 (Z, integrator comment)
+    command_delay_samples: 0      # the command of sample k drives [t_k, t_k+1): the default I/O timing (Z)
+    window_velocity_bound: 2.0    # m/s; bound of an unmeasured start velocity (zju measures it: unused, A)
+    node_bound: 20.0              # scales; each window's start x, v, pa, pb within 20 scales of its reading (A)
+    velocity_filter:              # used by the excitation check's reversal count (the predictor starts from
+      samples: 31                 # the velocity sensor); samples (odd): 31 ms
+      order: 2                    # polynomial order
+    scales:                       # expected residual of each signal, to weigh them in the fit
+      position: 1.5e-5            # m; the sensor's noise, about one ADC code (Z: 15.3 um per code)
+      velocity: 3.0e-4            # m/s; the velocity output's noise (Z)
+      pressure: 5.0e+2            # Pa; the SDET noise (Z)
+    confidence: 0.95              # 1; level of the reported intervals
+    autocorrelation_lag: 40       # samples (A: one window)
+    excitation:                   # what a bag needs before anything is fitted
+      min_duration: 1.0           # s of intact samples
+      min_travel: 0.02            # m; the carriage must move at least this (max - min of the position)
+      min_reversals: 2            # changes of the direction of motion
+      reversal_velocity: 0.0025   # m/s; a direction counts once the filtered velocity exceeds this (A: xs / 2)
+      min_valve_span: 0.2         # V; the valve command must span at least this about its null (4x the overlap)
+    rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
+    least_squares:                # scipy.optimize.least_squares (trf, bounded)
+      max_nfev: 60                # residual evaluations at most (each is one simulation of the bag)
+      ftol: 1.0e-6
+      xtol: 1.0e-6
+      gtol: 1.0e-8
+      diff_step: 1.0e-3           # relative step of the finite-difference Jacobian (on the log-parameters)
+    # The parameters estimated, with their bounds as factors on the starting value (S: the mismatch ranges are
+    # within them). alpha_s is fitted as alpha_c + an excess > 0, so alpha_s >= alpha_c always holds. The
+    # valve's effective area is max_area: the flow is a Cd(r) C1 pu / sqrt(Tu) phi(r) (Eq. 7-9), so a common
+    # factor on Cd is max_area's (discharge_c0..c2 stay at the YAML's; fitting both would be one direction
+    # twice). The null voltage is fitted too (S draws it, and 0.1 V is 2 % of the valve's span).
+    estimate:
+      names: [friction.sigma0, friction.sigma1, friction.sigma2, friction.alpha_c, friction.alpha_s,
+              friction.stribeck_velocity, valve.max_area, valve.null_voltage, load.mass]
+      low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3, 0.5, 0.95, 0.7]
+      high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0, 2.0, 1.05, 1.5]

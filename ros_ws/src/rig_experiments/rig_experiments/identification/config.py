@@ -39,6 +39,7 @@ class Scales:
     """Expected residual per kind of signal: the weights of the fit."""
 
     position: float = positive("m", "expected position residual")
+    velocity: float = positive("m/s", "expected velocity residual (rigs with a velocity sensor)")
     pressure: float = positive("Pa", "expected pressure residual")
 
 
@@ -92,11 +93,14 @@ class IdentificationParams:
 
     experiment: tuple[str, ...] = param(doc="run_experiment.py options (after --rig) of the identification run")
     validation_experiment: tuple[str, ...] = param(doc="run_experiment.py options of the validation's other run")
+    validation_plant_overrides: str = param(doc="YAML mapping of plant parameters the validation's runs pin after "
+                                                "the scenario's draw and the fit is told (a rig's known values)")
     window_samples: int = param(unit="samples", doc="samples per prediction window", low=2)
     substeps: int = param(unit="1", doc="RK4 sub-steps per period in the fit", low=1)
     command_delay_samples: int = param(unit="samples", doc="samples from a command's stamp to the period it drives",
                                        low=0)
     window_velocity_bound: float = positive("m/s", "bound of each window's fitted start velocity")
+    node_bound: float = positive("1", "bound of a measured node variable's offset from its reading, in scales")
     velocity_filter: VelocityFilter
     scales: Scales
     confidence: float = param(unit="1", doc="level of the reported intervals", low=0.5, high=0.999)

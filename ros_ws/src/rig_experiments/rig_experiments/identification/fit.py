@@ -1,9 +1,11 @@
 """The fit: bounded nonlinear least squares on the window predictions, and the intervals of its estimates.
 
-Parameters are fitted as ``z = log(theta / theta_start)`` (positive, and of one scale), except a
-``static_force`` whose direction's ``coulomb_force`` is fitted too: it is fitted as the excess
-``Fst - Fcl = excess_start exp(z)``, so Fst >= Fcl holds for every trial. The residual is the
-predicted minus the measured signal over its scale (:class:`~rig_experiments.identification.config.Scales`).
+Parameters are fitted as ``z = log(theta / theta_start)`` (positive, and of one scale), except the
+upper one of an ordered pair (the rig's :attr:`~.shooting.ShootingPredictor.ORDERED` name suffixes,
+e.g. hust's ``static_force`` over its direction's ``coulomb_force``) when both are fitted: it is
+fitted as the excess ``upper - lower = excess_start exp(z)``, so upper >= lower holds for every trial.
+The residual is the predicted minus the measured signal over its scale
+(:class:`~rig_experiments.identification.config.Scales`).
 
 Intervals: the covariance of z is ``(J^T J)^-1`` with J the Jacobian at the optimum (from
 ``least_squares``), each signal's rows weighted by 1 / (its residual RMS * sqrt(tau)), tau =
@@ -27,7 +29,7 @@ from scipy.stats import norm
 
 from rig_experiments.identification.config import IdentificationParams
 
-STATIC, COULOMB = "static_force", "coulomb_force"
+Ordered = tuple[tuple[str, str], ...]  # (upper, lower) name suffixes
 
 
 @dataclass(frozen=True)
@@ -70,33 +72,31 @@ class FitResult:
 class Parameterisation:
     """Between the fitted z and the physical parameter values (see the module's docstring)."""
 
-    def __init__(self, start: Mapping[str, float], params: IdentificationParams) -> None:
+    def __init__(self, start: Mapping[str, float], params: IdentificationParams, ordered: Ordered = ()) -> None:
         self.names = params.estimate.names
         self.start = {n: float(start[n]) for n in self.names}
-        self.excess = {n for n in self.names if n.endswith(STATIC) and _coulomb_of(n) in self.names}
+        self.lower_of = {n: n[: -len(up)] + low for n in self.names for up, low in ordered
+                         if n.endswith(up) and n[: -len(up)] + low in self.names}
+        self.excess = set(self.lower_of)
         self.lower = np.log(np.asarray(params.estimate.low))
         self.upper = np.log(np.asarray(params.estimate.high))
 
     def base(self, name: str) -> float:
         """What exp(z) multiplies: the start, or the start's static excess."""
-        return self.start[name] - self.start[_coulomb_of(name)] if name in self.excess else self.start[name]
+        return self.start[name] - self.start[self.lower_of[name]] if name in self.excess else self.start[name]
 
     def values(self, z: np.ndarray) -> dict[str, float]:
         plain = {n: self.base(n) * math.exp(zi) for n, zi in zip(self.names, z, strict=True)}
-        return {n: plain[n] + plain[_coulomb_of(n)] if n in self.excess else plain[n] for n in self.names}
+        return {n: plain[n] + plain[self.lower_of[n]] if n in self.excess else plain[n] for n in self.names}
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         """d values / d z (rows: the names, columns: z)."""
         plain = np.array([self.base(n) * math.exp(zi) for n, zi in zip(self.names, z, strict=True)])
         g = np.diag(plain)
         for n in self.excess:
-            i, j = self.names.index(n), self.names.index(_coulomb_of(n))
+            i, j = self.names.index(n), self.names.index(self.lower_of[n])
             g[i, j] = plain[j]
         return g
-
-
-def _coulomb_of(name: str) -> str:
-    return name[: -len(STATIC)] + COULOMB
 
 
 Residuals = Callable[[dict[str, float], np.ndarray], np.ndarray]
@@ -105,31 +105,30 @@ Residuals = Callable[[dict[str, float], np.ndarray], np.ndarray]
 @dataclass(frozen=True)
 class Problem:
     """What :func:`fit` fits: ``residuals(values, nuisance)`` is the weighted residual vector, entry i of
-    signal ``signal_of[i]``; ``nuisance`` are per-window variables (the window-start velocities) and
-    ``sparsity`` (rows x nuisance) says which residuals each one moves."""
+    signal ``signal_of[i]``; ``nuisance`` are per-window variables (the window-start states), bounded by
+    ``nuisance_low`` and ``nuisance_high``, and ``sparsity`` (rows x nuisance) says which residuals each moves."""
 
     residuals: Residuals
     signal_of: np.ndarray
     nuisance_start: np.ndarray
-    nuisance_bound: float
+    nuisance_low: np.ndarray
+    nuisance_high: np.ndarray
     sparsity: Any  # scipy.sparse matrix, rows x len(nuisance_start)
 
 
 def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], params: IdentificationParams,
-        signals: tuple[str, ...]) -> tuple[FitResult, np.ndarray]:
-    """Fit ``params.estimate.names`` from ``start`` with the problem's nuisance variables; the result and the
-    fitted nuisance."""
-    shape = Parameterisation(start, params)
+        signals: tuple[str, ...], ordered: Ordered = ()) -> tuple[FitResult, np.ndarray]:
+    """Fit ``params.estimate.names`` from ``start`` with the problem's nuisance variables, the ``ordered``
+    pairs kept in order; the result and the fitted nuisance."""
+    shape = Parameterisation(start, params, ordered)
     p = len(shape.names)
-    n_nuisance = len(problem.nuisance_start)
 
     def weighted(theta: np.ndarray) -> np.ndarray:
         return problem.residuals(shape.values(theta[:p]), theta[p:])
 
     x0 = np.concatenate([np.zeros(p), problem.nuisance_start])
-    bound = problem.nuisance_bound
-    lower = np.concatenate([shape.lower, np.full(n_nuisance, -bound)])
-    upper = np.concatenate([shape.upper, np.full(n_nuisance, bound)])
+    lower = np.concatenate([shape.lower, problem.nuisance_low])
+    upper = np.concatenate([shape.upper, problem.nuisance_high])
     x0 = np.clip(x0, lower, upper)
     sparsity = sparse.hstack([sparse.csr_matrix(np.ones((len(problem.signal_of), p))), problem.sparsity]).tocsr()
     ls = params.least_squares
@@ -158,10 +157,11 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
 
 def fit_nuisance(problem: Problem, values: Mapping[str, float], params: IdentificationParams) -> np.ndarray:
     """The nuisance variables alone for fixed parameter ``values`` (a model's best window starts on a bag)."""
-    bound = problem.nuisance_bound
-    x0 = np.clip(problem.nuisance_start, -bound, bound)
+    low, high = problem.nuisance_low, problem.nuisance_high
+    x0 = np.clip(problem.nuisance_start, low, high)
     ls = params.least_squares
-    result = least_squares(lambda v: problem.residuals(dict(values), v), x0, bounds=(-bound, bound), method="trf",
+    result = least_squares(lambda v: problem.residuals(dict(values), v), x0, bounds=(low, high), method="trf",
+                           x_scale="jac",
                            max_nfev=ls.max_nfev, ftol=ls.ftol, xtol=ls.xtol, gtol=ls.gtol,
                            diff_step=ls.diff_step, jac_sparsity=problem.sparsity, tr_solver="lsmr")
     return result.x

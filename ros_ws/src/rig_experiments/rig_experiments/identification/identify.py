@@ -1,10 +1,11 @@
 """Identify a rig's uncertain parameters from a bag, and predict other bags with the result.
 
 :func:`identify` reads the bag (:mod:`.data`), checks its rates and excitation, fits the rig's model
-in prediction-error form (:mod:`.hust`, :mod:`.fit`) from the rig's YAML with the caller's overrides,
-and compares the fitted model's predictions with the starting model's on the same bag and on any
-``validation`` bags (other trajectories of the same plant). Rigs without a predictor are refused
-(:class:`UnsupportedRigError`), never given a made-up result.
+in prediction-error form (the rig's predictor of :data:`PREDICTORS`, on :mod:`.shooting`; :mod:`.fit`)
+from the rig's YAML with the caller's overrides, and compares the fitted model's predictions with the
+starting model's on the same bag and on any ``validation`` bags (other trajectories of the same
+plant). Rigs without a predictor are refused (:class:`UnsupportedRigError`), never given a made-up
+result.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import sparse
 
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.interfaces import rig_interface
@@ -23,9 +23,12 @@ from msgs_bridge.params import describe, flatten
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, load_identification_params
 from rig_experiments.identification.data import Recording, check_excitation, read_recording
-from rig_experiments.identification.hust import SCALE_OF, HustPredictor, starting_params
+from rig_experiments.identification.hust import HustPredictor
+from rig_experiments.identification.shooting import ShootingPredictor
+from rig_experiments.identification.zju import ZjuPredictor
 
-SUPPORTED_RIGS = ("hust",)
+PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor}
+SUPPORTED_RIGS = tuple(PREDICTORS)
 CORRELATION_LAGS = (1, 5)  # residual autocorrelation reported at these lags and at one window (samples)
 
 
@@ -82,23 +85,9 @@ class Identification:
         return "\n".join(lines) + "\n"
 
 
-def problem_of(predictor: HustPredictor) -> fitting.Problem:
-    """The weighted residuals of a recording's window predictions, channel after channel, and their sparsity
-    in the window-start velocities (each moves the samples of its own window only)."""
-    rec, params = predictor.recording, predictor.params
-    scales = np.array([getattr(params.scales, SCALE_OF[c]) for c in rec.channels])
-    mask = predictor.predicted
-    count = int(mask.sum())
-    channels = len(scales)
-    signal_of = np.repeat(np.arange(channels), count)
-    rows = np.arange(channels * count)
-    columns = np.tile(predictor.window_of, channels)
-    pattern = sparse.csr_matrix((np.ones(rows.size), (rows, columns)), shape=(rows.size, predictor.windows))
-
-    def residuals(values: dict[str, float], v0: np.ndarray) -> np.ndarray:
-        return ((predictor.predict(values, v0) - rec.y)[mask] / scales).T.ravel()
-
-    return fitting.Problem(residuals, signal_of, predictor.velocity_guess, params.window_velocity_bound, pattern)
+def problem_of(predictor: ShootingPredictor) -> fitting.Problem:
+    """The fit's problem of a recording's window predictions (:meth:`.ShootingPredictor.problem`)."""
+    return predictor.problem()
 
 
 def check_supported(rig: str) -> None:
@@ -115,7 +104,8 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     check_supported(rig)
     params = load_identification_params(rig, config, bounds)
     overrides = dict(overrides or {})
-    start_params = starting_params(overrides)  # a bad override is a ParameterError here, before any reading
+    predictor_type = PREDICTORS[rig]
+    start_params = predictor_type.starting_params(overrides)  # a bad override: ParameterError, before any reading
     flat = flatten(start_params)
     unknown = [n for n in params.estimate.names if n not in flat]
     if unknown:
@@ -128,20 +118,21 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
         validations.append(read_recording(other, rig, params))
     notes = [f"bag {r.path} was cut short ({r.damage}): the {r.duration:.3f} s of intact samples were used"
              for r in (recording, *validations) if not r.complete]
-    predictor = HustPredictor(recording, overrides, params)
+    predictor = predictor_type(recording, overrides, params)
     start = {n: float(flat[n]) for n in params.estimate.names}
     units = {name: unit for name, _, unit, _ in describe(type(start_params))}
-    result, fitted_starts = fitting.fit(problem_of(predictor), start, units, params, recording.channels)
+    result, fitted_starts = fitting.fit(problem_of(predictor), start, units, params, predictor.signals,
+                                        predictor.ORDERED)
     predictions = []
     for rec in (recording, *validations):
-        p = predictor if rec is recording else HustPredictor(rec, overrides, params)
+        p = predictor if rec is recording else predictor_type(rec, overrides, params)
         problem = problem_of(p)
         for label, values in (("start", start), ("identified", result.values)):
             # each model with its own best window-start velocities (the fit's own on the fitted bag)
             same = rec is recording and label == "identified"
             starts = fitted_starts if same else fitting.fit_nuisance(problem, values, params)
-            predictions.append(Prediction(label, str(rec.path), rec.t, rec.y, p.predict(values, starts),
-                                          p.predicted, rec.channels, params.window_samples))
+            predictions.append(Prediction(label, str(rec.path), rec.t, p.measured, p.predict(values, starts),
+                                          p.predicted, p.CHANNELS, params.window_samples))
     notes += [f"{e.name} is not identifiable from this bag: its {result.confidence:.0%} interval half-width "
               f"{e.half_width:.3g} {e.unit} exceeds its value {e.value:.3g}" for e in result.estimates
               if not e.identifiable]

@@ -13,11 +13,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from msgs_bridge.bags.reader import open_bag
+from msgs_bridge.errors import ParameterError
+from msgs_bridge.params import parse_yaml
 from rig_experiments.compare import bag_path_of
 from rig_experiments.experiment import ExperimentSpec, run_experiment
 from rig_experiments.identification.identify import Identification, identify
-from rig_experiments.identification.report import write_report
+from rig_experiments.identification.report import UNITS, write_report
 
 NOISE_SEED_OFFSET = 1000  # the other run's sensor-noise seed is the draw's seed plus this (a different noise)
 SpecOf = Callable[[Sequence[str], Path], ExperimentSpec]  # run_experiment.py options -> spec
@@ -57,17 +61,33 @@ def record(spec: ExperimentSpec) -> Path:
     return spec.out
 
 
+def known_overrides(text: str) -> dict[str, Any]:
+    """The config's ``validation_plant_overrides``: a YAML mapping of dotted plant parameters."""
+    value = parse_yaml(text, "validation_plant_overrides")
+    if not isinstance(value, dict):
+        raise ParameterError(f"validation_plant_overrides must be a YAML mapping, got {text!r}")
+    return value
+
+
+def flow(mapping: dict[str, Any]) -> str:
+    """``mapping`` as a one-line YAML mapping (a --plant-overrides value)."""
+    return yaml.safe_dump(mapping, default_flow_style=True, width=10**6).strip()
+
+
 def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, fit_args: Sequence[str],
-                  other_args: Sequence[str]) -> SeedResult:
+                  other_args: Sequence[str], known: dict[str, Any] | None = None) -> SeedResult:
     """Record (into ``runs``) the identification run and another trajectory on the mismatch draw ``seed``
-    (noise on, the other run with another noise seed), identify from the first, predict the second, and
-    write the report with the truth into ``out``."""
+    (noise on, the other run with another noise seed; ``known`` plant parameters pinned after the draw),
+    identify from the first (told ``known``), predict the second, and write the report with the truth
+    into ``out``."""
+    known = dict(known or {})
     base = ["--scenario", "mismatch", "--scenario-seed", str(seed)]
-    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", "{sensors.noise: true}"], runs / "fit_run"))
+    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", flow({**known, "sensors.noise": True})],
+                             runs / "fit_run"))
     other_bag = record(spec_of([*other_args, *base, "--plant-overrides",
-                                f"{{sensors.noise: true, sensors.seed: {seed + NOISE_SEED_OFFSET}}}"],
+                                flow({**known, "sensors.noise": True, "sensors.seed": seed + NOISE_SEED_OFFSET})],
                                runs / "other_run"))
-    ident = identify(fit_bag, rig, validation=[other_bag])
+    ident = identify(fit_bag, rig, overrides=known, validation=[other_bag])
     truth = truth_of(fit_bag)
     write_report(ident, out, truth)
     return SeedResult(seed, ident, truth)
@@ -81,11 +101,12 @@ def summary_markdown(results: Sequence[SeedResult]) -> str:
             lines.append(f"| {r.seed} | `{row['parameter']}` | {row['true']:.4g} | {row['estimate']:.4g} | "
                          f"{row['half_width']:.3g} {row['unit']} | {'yes' if row['inside'] else '**no**'} | "
                          f"{'yes' if row['identifiable'] else 'no'} |")
-    lines += ["", "| seed | bag | model | position RMS [mm] | p1 RMS [kPa] | p2 RMS [kPa] |",
-              "|---|---|---|---|---|---|"]
+    channels = results[0].identification.predictions[0].channels if results else ()
+    lines += ["", "| seed | bag | model | " + " | ".join(f"{c} RMS [{UNITS[c][0]}]" for c in channels) + " |",
+              "|---|---|---|" + "---|" * len(channels)]
     for r in results:
         for kind, models in r.prediction_rms().items():
             for model, rms in models.items():
-                lines.append(f"| {r.seed} | {kind} | {model} | {rms['position'] * 1e3:.3f} | {rms['p1'] * 1e-3:.3f} | "
-                             f"{rms['p2'] * 1e-3:.3f} |")
+                lines.append(f"| {r.seed} | {kind} | {model} | "
+                             + " | ".join(f"{rms[c] * UNITS[c][1]:.3f}" for c in channels) + " |")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,190 @@
+"""A rig's plant model in prediction-error form, multiple shooting: what every rig's predictor shares.
+
+The recording is cut into windows of ``window_samples`` samples. At the start of each, the rig's own
+model is put (its ``set_state``) at the window's start state and whatever the sensors do not see at a
+steady state (the bristle deflection for the start velocity); it is then stepped with the recorded
+commands, one period each, and its outputs after every step predict the next samples. A window is a
+short simulation from a measured start, so the fit does not diverge however far the starting
+parameters are: multiple shooting with the shooting nodes at the measurements (Bock & Plitt 1984).
+
+The rig's ``NODES`` are the start-state entries fitted per window with the parameters (node
+variables): hust's velocity, which no sensor measures; for a rig whose sensors measure a node entry
+(zju: position, velocity, pressures), the node is fitted too and its reading at the window start
+enters the residual like any other sample (node minus reading, over the channel's scale), so the
+noise of a window's start is not taken for a model error (errors in variables); each such node is
+bounded within ``node_bound`` scales of its reading. The other start entries are the readings.
+
+A rig supplies a :class:`ShootingPredictor` subclass: the channels it predicts, the scale of each
+(:class:`~rig_experiments.identification.config.Scales`), its node variables, which parameters must
+stay ordered, how its model is built from parameter values and how a window starts.
+:data:`~rig_experiments.identification.identify.PREDICTORS` lists them.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+from scipy import sparse
+
+from msgs_bridge.errors import ParameterError
+from plant_nodes.errors import PlantDivergedError
+from rig_experiments.identification import fit as fitting
+from rig_experiments.identification.config import IdentificationParams
+from rig_experiments.identification.data import Recording, filtered_velocity
+
+
+class ShootingPredictor(ABC):
+    """Window-wise predictions of a recording's sensors for parameter values and window-start velocities."""
+
+    RIG: ClassVar[str]
+    CHANNELS: ClassVar[tuple[str, ...]]  # the recording's channels predicted, in this order
+    SCALE_OF: ClassVar[Mapping[str, str]]  # channel -> field of Scales
+    # the start-state entries fitted per window: "velocity" (unmeasured unless in CHANNELS) or a channel
+    NODES: ClassVar[tuple[str, ...]] = ("velocity",)
+    # (upper, lower) name suffixes of parameters fitted as lower + a positive excess (fit.Parameterisation)
+    ORDERED: ClassVar[tuple[tuple[str, str], ...]] = ()
+
+    def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
+        missing = [c for c in self.CHANNELS if c not in recording.channels]
+        if missing:
+            raise ParameterError(f"{self.RIG} recording channels {recording.channels} lack {missing}")
+        self.recording = recording
+        self.base = dict(base)
+        self.params = params
+        self.measured = recording.y[:, [recording.channels.index(c) for c in self.CHANNELS]]
+        n = len(recording.t)
+        self.starts = np.arange(0, n - 1, params.window_samples)
+        self.predicted = np.ones(n, dtype=bool)
+        self.predicted[0] = False  # every later sample is the last step of a window or inside one
+        # the window of each predicted sample (sample k is predicted by the window that starts before it)
+        self.window_of = (np.arange(1, n) - 1) // params.window_samples
+        self.measured_nodes = tuple(i for i, name in enumerate(self.NODES) if name in self.CHANNELS)
+        self.node_guess = self._node_guess()
+
+    @classmethod
+    @abstractmethod
+    def starting_params(cls, overrides: Mapping[str, Any]) -> Any:
+        """The rig's YAML with the user's overrides: where the fit starts and what it keeps fixed."""
+
+    @abstractmethod
+    def plant_params(self, values: Mapping[str, float]) -> Any:
+        """The plant's parameters with the fitted ``values``, at the recording's period and the fit's sub-steps."""
+
+    @abstractmethod
+    def new_model(self, plant: Any) -> Any:
+        """A model of the rig with ``plant`` parameters (``set_state``, ``step``, ``state``)."""
+
+    @abstractmethod
+    def start_state(self, model: Any, measured: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """The model's public state at a window start from the ``measured`` row (``CHANNELS``) and the
+        window's node variables ``nodes`` (``NODES``), which replace what they name."""
+
+    @abstractmethod
+    def outputs(self, state: np.ndarray) -> tuple[float, ...]:
+        """The predicted ``CHANNELS`` from the model's public state."""
+
+    def initial_velocity(self) -> np.ndarray:
+        """First guess of the velocity at every sample: the Savitzky-Golay derivative of the position."""
+        return filtered_velocity(self.recording.channel("position"), self.recording.period, self.params)
+
+    @property
+    def windows(self) -> int:
+        return len(self.starts)
+
+    def _node_guess(self) -> np.ndarray:
+        """(windows, NODES) first guess of the node variables: the readings, or the velocity's guess."""
+        guess = np.empty((self.windows, len(self.NODES)))
+        for i, name in enumerate(self.NODES):
+            if name in self.CHANNELS:
+                guess[:, i] = self.measured[self.starts, self.CHANNELS.index(name)]
+            else:
+                guess[:, i] = self.unmeasured_node(name)[0][self.starts]
+        return guess
+
+    def unmeasured_node(self, name: str) -> tuple[np.ndarray, float, float]:
+        """A node entry no sensor reads: its guess at every sample and its bounds. The velocity: the
+        position's derivative (:meth:`initial_velocity`), within +-``window_velocity_bound``."""
+        if name != "velocity":
+            raise ParameterError(f"{self.RIG} predictor: no guess for the unmeasured node '{name}'")
+        bound = self.params.window_velocity_bound
+        return self.initial_velocity(), -bound, bound
+
+    def node_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(windows, NODES) bounds: a measured node within ``node_bound`` scales of its reading, an
+        unmeasured one within its :meth:`unmeasured_node` bounds."""
+        low, high = np.empty(self.node_guess.shape), np.empty(self.node_guess.shape)
+        for i, name in enumerate(self.NODES):
+            if i in self.measured_nodes:
+                reach = self.params.node_bound * self.scale_of(name)
+                low[:, i], high[:, i] = self.node_guess[:, i] - reach, self.node_guess[:, i] + reach
+            else:
+                _, low[:, i], high[:, i] = self.unmeasured_node(name)
+        return low, high
+
+    def scale_of(self, channel: str) -> float:
+        return float(getattr(self.params.scales, self.SCALE_OF[channel]))
+
+    @property
+    def signals(self) -> tuple[str, ...]:
+        """The residual's signals: the predicted channels, then the measured nodes at the window starts."""
+        return (*self.CHANNELS, *(f"{self.NODES[i]} at window starts" for i in self.measured_nodes))
+
+    def problem(self) -> fitting.Problem:
+        """The weighted residuals of the window predictions, channel after channel, then of the measured
+        nodes against their readings; their sparsity in the node variables (a window's nodes move its own
+        samples and its own node rows only)."""
+        scales = np.array([self.scale_of(c) for c in self.CHANNELS])
+        mask = self.predicted
+        count = int(mask.sum())
+        m, windows, measured_nodes = len(self.NODES), self.windows, list(self.measured_nodes)
+        rows, columns = [], []
+        for c in range(len(self.CHANNELS)):
+            for i in range(m):
+                rows.append(c * count + np.arange(count))
+                columns.append(self.window_of * m + i)
+        first = len(self.CHANNELS) * count
+        for n, i in enumerate(measured_nodes):
+            rows.append(first + n * windows + np.arange(windows))
+            columns.append(np.arange(windows) * m + i)
+        row, column = np.concatenate(rows), np.concatenate(columns)
+        pattern = sparse.csr_matrix((np.ones(row.size), (row, column)),
+                                    shape=(first + len(measured_nodes) * windows, windows * m))
+        signal_of = np.concatenate([np.repeat(np.arange(len(self.CHANNELS)), count),
+                                    len(self.CHANNELS) + np.repeat(np.arange(len(measured_nodes)), windows)])
+        readings = self.node_guess[:, measured_nodes]
+        node_scales = np.array([self.scale_of(self.NODES[i]) for i in measured_nodes])
+
+        def residuals(values: dict[str, float], flat_nodes: np.ndarray) -> np.ndarray:
+            nodes = flat_nodes.reshape(windows, m)
+            predicted = ((self.predict(values, nodes) - self.measured)[mask] / scales).T.ravel()
+            return np.concatenate([predicted, ((nodes[:, measured_nodes] - readings) / node_scales).T.ravel()])
+
+        low, high = self.node_bounds()
+        return fitting.Problem(residuals, signal_of.astype(int), self.node_guess.ravel(), low.ravel(), high.ravel(),
+                               pattern)
+
+    def predict(self, values: Mapping[str, float], nodes: np.ndarray) -> np.ndarray:
+        """Predicted ``CHANNELS`` at every sample (sample 0: the measured one), window j starting from the
+        readings and its node variables ``nodes[j]`` (``NODES``); a window predicts the N samples after its
+        start, the last of which is the next window's start. A step that diverges leaves the model at its
+        last good state, which the rest of the window then predicts."""
+        nodes = np.asarray(nodes, dtype=float).reshape(self.windows, len(self.NODES))
+        model = self.new_model(self.plant_params(values))
+        rec, h = self.recording, self.recording.period
+        y = self.measured
+        out = y.copy()
+        window = self.params.window_samples
+        for j, k0 in enumerate(self.starts):
+            model.set_state(self.start_state(model, y[k0], nodes[j]))
+            state = model.state
+            for k in range(k0, min(k0 + window, len(y) - 1)):
+                try:
+                    model.step(rec.u[k], h)
+                    state = model.state
+                except PlantDivergedError:
+                    pass
+                out[k + 1] = self.outputs(state)
+        return out

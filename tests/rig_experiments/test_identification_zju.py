@@ -1,0 +1,130 @@
+"""Identification of the zju rig from a bag (issue 19): a real lock-step bag of a drawn plant with sensor noise
+on, identified back within the reported intervals with the zju model in multiple-shooting form; bad input for
+zju refused (exit 2). The hust bags given with --rig zju are refused in test_identification.py."""
+
+from __future__ import annotations
+
+import os
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from controller_nodes.reference_params import ReferenceParams
+from msgs_bridge.bags.reader import open_bag
+from plant_nodes.models.zju import load_zju_params
+from rig_experiments.experiment import ExperimentSpec, run_experiment
+from rig_experiments.identification.identify import Identification, identify
+from tests.helpers import free_domain
+from tests.rig_experiments.test_identification import copy_bag
+
+pytestmark = pytest.mark.timeout(300)
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "identify.py"
+CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
+SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml ranges)
+EXPERIMENT = ReferenceParams(reference="centred_sine", offset=0.0, amplitude=0.1, frequency=0.5)  # the config's
+FITTED = ("friction.sigma2", "friction.alpha_c", "valve.max_area", "valve.null_voltage", "load.mass")
+PINNED = ("friction.sigma0", "friction.sigma1", "friction.alpha_s", "friction.stribeck_velocity")
+
+
+def pinned_overrides() -> dict[str, float]:
+    """What the short test bag's plant keeps at the YAML's after the draw (so that the fast fit of FITTED
+    alone may hold the others at the YAML's), and the load force the validation pins too."""
+    friction = load_zju_params().friction
+    flat = {name: float(getattr(friction, name.split(".")[1])) for name in PINNED}
+    return {**flat, "load.external_force": 0.0}
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 2 s lock-step run of the identification experiment on the drawn plant, sensor noise on."""
+    root = tmp_path_factory.mktemp("identification_zju")
+    plant = yaml.safe_dump({**pinned_overrides(), "sensors.noise": True}, default_flow_style=True).strip()
+    with free_domain():
+        spec = ExperimentSpec(rig="zju", controller="c2", reference=EXPERIMENT, duration=2.0, out=root / "fit",
+                              domain_id=int(os.environ["ROS_DOMAIN_ID"]), plant_overrides=plant,
+                              scenario="mismatch", scenario_seed=SEED)
+        result = run_experiment(spec)
+        assert result.exit_code == 0, result.message
+    return root / "fit"
+
+
+def fast_config(tmp_path: Path) -> Path:
+    """The tool's zju config fitting FITTED only, in at most 20 evaluations."""
+    document = yaml.safe_load(CONFIG.read_text())
+    node = document["zju_identification"]["ros__parameters"]
+    bounds = dict(zip(node["estimate"]["names"], zip(node["estimate"]["low"], node["estimate"]["high"],
+                                                      strict=True), strict=True))
+    node["estimate"] = {"names": list(FITTED), "low": [bounds[n][0] for n in FITTED],
+                        "high": [bounds[n][1] for n in FITTED]}
+    node["least_squares"]["max_nfev"] = 20
+    path = tmp_path / "identification.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+@pytest.fixture(scope="module")
+def fitted(bag: Path, tmp_path_factory: pytest.TempPathFactory) -> Identification:
+    config = fast_config(tmp_path_factory.mktemp("config"))
+    return identify(bag, "zju", overrides={"load.external_force": 0.0}, config=config)
+
+
+def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bag: Path) -> None:
+    metadata = open_bag(bag / "bag").run_metadata
+    assert metadata is not None
+    truth = metadata["scenario"]["values"]  # read by the test only, never by the estimator
+    by_name = {e.name: e for e in fitted.result.estimates}
+    for e in by_name.values():  # the figures, in the test log
+        print(f"{e.name}: {e.value:.5g} +- {e.half_width:.3g} (true {truth[e.name]:.5g}, start {e.start:.5g})")
+    assert set(by_name) == set(FITTED)
+    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
+    assert not outside
+    assert all(e.identifiable for e in by_name.values())
+    # the draw moved the valve's null and the mass away from the YAML; the intervals exclude the start
+    for name in ("valve.null_voltage", "load.mass"):
+        e = by_name[name]
+        assert not e.low <= e.start <= e.high, name
+    assert fitted.result.cost < 0.05 * fitted.result.cost_start
+    stats = {p.label: p.statistics() for p in fitted.predictions}
+    for signal in ("position", "velocity", "pa", "pb"):
+        assert stats["identified"][signal]["rms"] < 0.5 * stats["start"][signal]["rms"], signal
+    # at the noise floor: 15 um, 0.3 mm/s, 500 Pa (plant_nodes/config/zju.yaml sensors)
+    assert stats["identified"]["position"]["rms"] < 3e-5
+    assert stats["identified"]["velocity"]["rms"] < 6e-4
+
+
+# ---- bad input -------------------------------------------------------------------------------------
+def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
+    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
+    return code, capsys.readouterr().err
+
+
+def test_a_zju_bag_without_a_needed_topic_names_it(bag: Path, capsys, tmp_path: Path) -> None:
+    broken = copy_bag(bag, tmp_path / "bag", drop=("/zju/pressure/chamber_b",))
+    code, err = cli(capsys, broken, "--rig", "zju", "--out", tmp_path / "out")
+    assert code == 2 and "lacks the topics" in err and "/zju/pressure/chamber_b" in err
+
+
+def test_a_zju_bag_given_as_hust_is_refused(bag: Path, capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, bag, "--rig", "hust", "--out", tmp_path / "out")
+    assert code == 2 and "is a run of rig 'zju', not of 'hust'" in err
+
+
+def test_a_bound_of_a_zju_parameter_not_fitted_is_refused(bag: Path, capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, bag, "--rig", "zju", "--out", tmp_path / "out", "--bounds", "{cylinder.area: [0.5, 2]}")
+    assert code == 2 and "not an estimated parameter" in err
+    code, err = cli(capsys, bag, "--rig", "zju", "--out", tmp_path / "out", "--plant-overrides", "{valve.nosuch: 1}")
+    assert code == 2 and "unknown parameter 'valve.nosuch'" in err
+
+
+def test_the_zju_identification_experiment_is_printed() -> None:
+    done = subprocess.run([sys.executable, str(SCRIPT), "--rig", "zju", "--experiment"], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "run_experiment.py --rig zju --controller c2 --reference centred_sine" in done.stdout
+    assert "--duration 4" in done.stdout
