@@ -110,12 +110,15 @@ def _commands_in_force(stamps_ns: np.ndarray, command_ns: np.ndarray, commands: 
                        delay_samples: int) -> tuple[np.ndarray, np.ndarray]:
     """The command driving the period after each sample, and which samples have one.
 
-    One command per sample, each taken within a period of its sample (a lock-step run): the k-th
-    command answers the k-th sample (its recorded time may lag by a period). Otherwise the last one
-    recorded before the next sample. ``delay_samples``: the rig applies the command that many samples late.
+    One command per sample, taken typically within a period of its sample (a lock-step run): the k-th
+    command answers the k-th sample. Its recorded time is the recorder's, which under load strays from
+    the sample's by up to several periods (seen: 9 ms on a 1 ms rig, in 55 of 2000 commands), so the
+    median of those differences is what must lie within a period and a half, not every one.
+    Otherwise the last one recorded before the next sample. ``delay_samples``: the rig applies the
+    command that many samples late.
     """
     period_ns = period * 1e9
-    if len(command_ns) == len(stamps_ns) and np.all(np.abs(command_ns - stamps_ns) <= 1.5 * period_ns):
+    if len(command_ns) == len(stamps_ns) and np.median(np.abs(command_ns - stamps_ns)) <= 1.5 * period_ns:
         index = np.arange(len(stamps_ns)) - delay_samples
         return commands[np.maximum(index, 0)], index >= 0
     due = stamps_ns + period_ns * (1.0 - delay_samples) - 0.25 * period_ns
