@@ -11,8 +11,10 @@ The rig's ``NODES`` are the start-state entries fitted per window with the param
 variables): hust's velocity, which no sensor measures; for a rig whose sensors measure a node entry
 (zju: position, velocity, pressures), the node is fitted too and its reading at the window start
 enters the residual like any other sample (node minus reading, over the channel's scale), so the
-noise of a window's start is not taken for a model error (errors in variables); each such node is
-bounded within ``node_bound`` scales of its reading. The other start entries are the readings.
+noise of a window's start is not taken for a model error (errors in variables). The fit sees such a
+node as its offset from the reading in scales (bounded by ``node_bound``): fitted in pascals, the
+pressure nodes' size would make the optimiser's step tolerance (relative to the whole vector) stop it
+before the parameters settle. The other start entries are the readings.
 
 A rig supplies a :class:`ShootingPredictor` subclass: the channels it predicts, the scale of each
 (:class:`~rig_experiments.identification.config.Scales`), its node variables, which parameters must
@@ -113,16 +115,34 @@ class ShootingPredictor(ABC):
         return self.initial_velocity(), -bound, bound
 
     def node_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(windows, NODES) bounds: a measured node within ``node_bound`` scales of its reading, an
-        unmeasured one within its :meth:`unmeasured_node` bounds."""
+        """(windows, NODES) bounds of the fit's node variables: a measured node's offset within
+        +-``node_bound`` scales, an unmeasured one within its :meth:`unmeasured_node` bounds."""
         low, high = np.empty(self.node_guess.shape), np.empty(self.node_guess.shape)
         for i, name in enumerate(self.NODES):
             if i in self.measured_nodes:
-                reach = self.params.node_bound * self.scale_of(name)
-                low[:, i], high[:, i] = self.node_guess[:, i] - reach, self.node_guess[:, i] + reach
+                low[:, i], high[:, i] = -self.params.node_bound, self.params.node_bound
             else:
                 _, low[:, i], high[:, i] = self.unmeasured_node(name)
         return low, high
+
+    def _node_units(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per NODES entry, the fit variable's origin and unit: (reading, scale) measured, (0, 1) not."""
+        origin = np.zeros(self.node_guess.shape)
+        unit = np.ones(len(self.NODES))
+        for i in self.measured_nodes:
+            origin[:, i] = self.node_guess[:, i]
+            unit[i] = self.scale_of(self.NODES[i])
+        return origin, unit
+
+    def fit_variables(self, nodes: np.ndarray) -> np.ndarray:
+        """The fit's flat node variables of physical ``nodes`` (windows, NODES)."""
+        origin, unit = self._node_units()
+        return ((np.asarray(nodes, dtype=float).reshape(origin.shape) - origin) / unit).ravel()
+
+    def nodes_of(self, variables: np.ndarray) -> np.ndarray:
+        """Physical (windows, NODES) node values of the fit's flat node ``variables``."""
+        origin, unit = self._node_units()
+        return origin + np.asarray(variables, dtype=float).reshape(origin.shape) * unit
 
     def scale_of(self, channel: str) -> float:
         return float(getattr(self.params.scales, self.SCALE_OF[channel]))
@@ -154,17 +174,14 @@ class ShootingPredictor(ABC):
                                     shape=(first + len(measured_nodes) * windows, windows * m))
         signal_of = np.concatenate([np.repeat(np.arange(len(self.CHANNELS)), count),
                                     len(self.CHANNELS) + np.repeat(np.arange(len(measured_nodes)), windows)])
-        readings = self.node_guess[:, measured_nodes]
-        node_scales = np.array([self.scale_of(self.NODES[i]) for i in measured_nodes])
 
-        def residuals(values: dict[str, float], flat_nodes: np.ndarray) -> np.ndarray:
-            nodes = flat_nodes.reshape(windows, m)
-            predicted = ((self.predict(values, nodes) - self.measured)[mask] / scales).T.ravel()
-            return np.concatenate([predicted, ((nodes[:, measured_nodes] - readings) / node_scales).T.ravel()])
+        def residuals(values: dict[str, float], variables: np.ndarray) -> np.ndarray:
+            predicted = ((self.predict(values, self.nodes_of(variables)) - self.measured)[mask] / scales).T.ravel()
+            return np.concatenate([predicted, variables.reshape(windows, m)[:, measured_nodes].T.ravel()])
 
         low, high = self.node_bounds()
-        return fitting.Problem(residuals, signal_of.astype(int), self.node_guess.ravel(), low.ravel(), high.ravel(),
-                               pattern)
+        return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(self.node_guess), low.ravel(),
+                               high.ravel(), pattern)
 
     def predict(self, values: Mapping[str, float], nodes: np.ndarray) -> np.ndarray:
         """Predicted ``CHANNELS`` at every sample (sample 0: the measured one), window j starting from the
