@@ -114,6 +114,9 @@ class Problem:
     nuisance_low: np.ndarray
     nuisance_high: np.ndarray
     sparsity: Any  # scipy.sparse matrix, rows x len(nuisance_start)
+    # signals whose rows are already over their true scale (a reading's noise pinning a node): weighted as
+    # given, not by their residual RMS, which a free variable per row makes too small (0.3 seen on zju)
+    known_scale: tuple[int, ...] = ()
 
 
 def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], params: IdentificationParams,
@@ -140,8 +143,9 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     rows = np.empty(len(result.fun))
     for i, name in enumerate(signals):
         r = result.fun[problem.signal_of == i]
-        scale[name] = float(np.sqrt(np.mean(r ** 2))) if r.size else 1.0
-        inflation[name] = integrated_autocorrelation(r, params.autocorrelation_lag)
+        known = i in problem.known_scale or not r.size
+        scale[name] = 1.0 if known else float(np.sqrt(np.mean(r ** 2)))
+        inflation[name] = 1.0 if known else integrated_autocorrelation(r, params.autocorrelation_lag)
         rows[problem.signal_of == i] = 1.0 / (max(scale[name], 1e-300) * math.sqrt(inflation[name]))
     jac = sparse.csr_matrix(result.jac).multiply(rows[:, None]).tocsr()
     cov_z = _covariance(jac)[:p, :p]  # the nuisance velocities' uncertainty is in the parameters' block

@@ -126,11 +126,10 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     predictions = []
     for rec in (recording, *validations):
         p = predictor if rec is recording else predictor_type(rec, overrides, params)
-        problem = problem_of(p)
         for label, values in (("start", start), ("identified", result.values)):
-            # each model with its own best window-start velocities (the fit's own on the fitted bag)
+            # each model with its own best window starts (the fit's own on the fitted bag)
             same = rec is recording and label == "identified"
-            starts = p.nodes_of(fitted_starts if same else fitting.fit_nuisance(problem, values, params))
+            starts = p.nodes_of(fitted_starts if same else fitting.fit_nuisance(p.problem(values), values, params))
             predictions.append(Prediction(label, str(rec.path), rec.t, p.measured, p.predict(values, starts),
                                           p.predicted, p.CHANNELS, params.window_samples))
     notes += [f"{e.name} is not identifiable from this bag: its {result.confidence:.0%} interval half-width "

@@ -64,7 +64,7 @@ class ShootingPredictor(ABC):
         # the window of each predicted sample (sample k is predicted by the window that starts before it)
         self.window_of = (np.arange(1, n) - 1) // params.window_samples
         self.measured_nodes = tuple(i for i, name in enumerate(self.NODES) if name in self.CHANNELS)
-        self.node_guess = self._node_guess()
+        self.node_guess = self._node_guess(None)  # the readings (unmeasured nodes: for the starting values)
 
     @classmethod
     @abstractmethod
@@ -96,19 +96,22 @@ class ShootingPredictor(ABC):
     def windows(self) -> int:
         return len(self.starts)
 
-    def _node_guess(self) -> np.ndarray:
-        """(windows, NODES) first guess of the node variables: the readings, or the velocity's guess."""
+    def _node_guess(self, values: Mapping[str, float] | None) -> np.ndarray:
+        """(windows, NODES) first guess of the node variables: the readings, or the unmeasured nodes' guess
+        for the parameter ``values`` (None: the starting ones)."""
         guess = np.empty((self.windows, len(self.NODES)))
         for i, name in enumerate(self.NODES):
             if name in self.CHANNELS:
                 guess[:, i] = self.measured[self.starts, self.CHANNELS.index(name)]
             else:
-                guess[:, i] = self.unmeasured_node(name)[0][self.starts]
+                guess[:, i] = self.unmeasured_node(name, values)[0][self.starts]
         return guess
 
-    def unmeasured_node(self, name: str) -> tuple[np.ndarray, float, float]:
-        """A node entry no sensor reads: its guess at every sample and its bounds. The velocity: the
-        position's derivative (:meth:`initial_velocity`), within +-``window_velocity_bound``."""
+    def unmeasured_node(self, name: str, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, float,
+                                                                                              float]:
+        """A node entry no sensor reads: its guess at every sample for the parameter ``values`` (None: the
+        starting ones) and its bounds. The velocity: the position's derivative (:meth:`initial_velocity`),
+        within +-``window_velocity_bound``."""
         if name != "velocity":
             raise ParameterError(f"{self.RIG} predictor: no guess for the unmeasured node '{name}'")
         bound = self.params.window_velocity_bound
@@ -152,10 +155,13 @@ class ShootingPredictor(ABC):
         """The residual's signals: the predicted channels, then the measured nodes at the window starts."""
         return (*self.CHANNELS, *(f"{self.NODES[i]} at window starts" for i in self.measured_nodes))
 
-    def problem(self) -> fitting.Problem:
+    def problem(self, values: Mapping[str, float] | None = None) -> fitting.Problem:
         """The weighted residuals of the window predictions, channel after channel, then of the measured
-        nodes against their readings; their sparsity in the node variables (a window's nodes move its own
-        samples and its own node rows only)."""
+        nodes against their readings (rows of a known scale: the reading's noise); their sparsity in the
+        node variables (a window's nodes move its own samples and its own node rows only). The node
+        variables start at their guess for the parameter ``values`` (None: the starting ones): a model's
+        bristles guessed with another model's friction can leave its node fit in a worse minimum (seen
+        on zju: twice the cost)."""
         scales = np.array([self.scale_of(c) for c in self.CHANNELS])
         mask = self.predicted
         count = int(mask.sum())
@@ -180,8 +186,10 @@ class ShootingPredictor(ABC):
             return np.concatenate([predicted, variables.reshape(windows, m)[:, measured_nodes].T.ravel()])
 
         low, high = self.node_bounds()
-        return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(self.node_guess), low.ravel(),
-                               high.ravel(), pattern)
+        guess = self.node_guess if values is None else self._node_guess(values)
+        known = tuple(range(len(self.CHANNELS), len(self.CHANNELS) + len(measured_nodes)))
+        return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(guess), low.ravel(),
+                               high.ravel(), pattern, known)
 
     def predict(self, values: Mapping[str, float], nodes: np.ndarray) -> np.ndarray:
         """Predicted ``CHANNELS`` at every sample (sample 0: the measured one), window j starting from the

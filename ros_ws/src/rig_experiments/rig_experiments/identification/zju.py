@@ -56,13 +56,14 @@ class ZjuPredictor(ShootingPredictor):
     def new_model(self, plant: ZjuParams) -> ZjuModel:
         return ZjuModel(plant)
 
-    def unmeasured_node(self, name: str) -> tuple[np.ndarray, float, float]:
+    def unmeasured_node(self, name: str, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, float,
+                                                                                              float]:
         """The bristle deflection as z / alpha_s, within [-1, 1] (|z| <= alpha_s holds on every LuGre
         trajectory from rest, Eq. 2); guessed at its steady state sgn(v) g(v) / alpha_s for the
-        velocity reading, with the starting parameters."""
+        velocity reading, with the parameter ``values`` (None: the starting ones)."""
         if name != "bristle":
-            return super().unmeasured_node(name)
-        friction = self.starting_params(self.base).friction
+            return super().unmeasured_node(name, values)
+        friction = (self.starting_params(self.base) if values is None else self.plant_params(values)).friction
         lg = friction.as_lugre().as_array()
         ratio = [lugre.steady_state_deflection(float(v), lg) / friction.alpha_s
                  for v in self.recording.channel("velocity")]
