@@ -39,7 +39,7 @@ from rig_experiments.identification.data import Recording, filtered_velocity
 
 
 class ShootingPredictor(ABC):
-    """Window-wise predictions of a recording's sensors for parameter values and window-start velocities."""
+    """Window-wise predictions of a recording's sensors for parameter values and window-start states (nodes)."""
 
     RIG: ClassVar[str]
     CHANNELS: ClassVar[tuple[str, ...]]  # the recording's channels predicted, in this order
