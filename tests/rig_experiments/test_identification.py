@@ -218,7 +218,11 @@ def test_a_bag_cut_short_by_a_crash_is_used_as_far_as_it_is_intact_and_said_so(b
 def test_a_bag_too_short_or_without_excitation_is_refused(bags, capsys, tmp_path: Path) -> None:
     short = cut(bags["fit"], tmp_path / "short", 0.2)
     code, err = cli(capsys, short, "--rig", "hust", "--out", tmp_path / "out")
-    assert code == 2 and "s of intact samples, at least 1 s are needed" in err
+    assert code == 2 and "s of intact samples, at least 1 s are needed" in err, err
+    # a cut may leave one topic a single message (whole chunks survive): that is too short, not a rate error
+    single = copy_bag(bags["fit"], tmp_path / "single", lose=("/hust/position", range(1, 10**6)))
+    code, err = cli(capsys, single, "--rig", "hust", "--out", tmp_path / "out")
+    assert code == 2 and "holds 0.000 s of intact samples, at least 1 s are needed" in err, err
     code, err = cli(capsys, bags["still"], "--rig", "hust", "--out", tmp_path / "out")
     assert code == 2 and "no excitation" in err and "the piston moves over" in err
 

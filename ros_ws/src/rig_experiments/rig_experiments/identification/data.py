@@ -16,7 +16,7 @@ from scipy.signal import savgol_filter
 
 from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.interfaces import RigInterface, rig_interface
-from msgs_bridge.runs import load_run
+from msgs_bridge.runs import Run, load_run
 from rig_experiments.compare import bag_path_of, sensor_column
 from rig_experiments.identification.config import IdentificationParams
 
@@ -67,6 +67,7 @@ def read_recording(path: str | Path, rig: str, params: IdentificationParams) -> 
         raise IdentificationInputError(f"bag {bag_dir} lacks the topics (or their messages) {', '.join(missing)} "
                                        f"that identifying rig '{rig}' needs (it has: {', '.join(sorted(bag.topics))})")
     run = load_run(bag_dir)
+    _refuse_if_short(f"bag {bag_dir}", _shortest_span(run, wanted), params.excitation.min_duration)
     columns = []
     stamps = None
     for sensor in sensors:
@@ -86,6 +87,22 @@ def read_recording(path: str | Path, rig: str, params: IdentificationParams) -> 
         raise IdentificationInputError(f"bag {bag_dir} has fewer than 2 samples with every sensor and a command")
     return Recording(bag_dir, rig, interface.period, (stamps - stamps[0]) * 1e-9, y, u,
                      tuple(s.channel for s in sensors), bag.complete, bag.damage)
+
+
+def _shortest_span(run: Run, topics: list[str]) -> float:
+    """The time [s] the shortest of ``topics`` spans: a bag cut short by a crash keeps whole chunks, so one
+    topic may hold a single message while another holds a hundred."""
+    spans = []
+    for topic in topics:
+        stamps_ns = run.topic(topic).stamp_ns
+        spans.append(float(stamps_ns[-1] - stamps_ns[0]) * 1e-9 if len(stamps_ns) > 1 else 0.0)
+    return min(spans)
+
+
+def _refuse_if_short(where: str, duration: float, min_duration: float) -> None:
+    if duration < min_duration:
+        raise IdentificationInputError(f"{where} holds {duration:.3f} s of intact samples, at least "
+                                       f"{min_duration:g} s are needed")
 
 
 def _check_rate(stamps_ns: np.ndarray, period: float, tolerance: float, topic: str, gaps: bool = True) -> None:
@@ -139,9 +156,7 @@ def check_excitation(recording: Recording, interface: RigInterface, params: Iden
     """IdentificationInputError when the bag is too short or does not excite what is fitted."""
     need = params.excitation
     where = f"bag {recording.path}"
-    if recording.duration < need.min_duration:
-        raise IdentificationInputError(f"{where} holds {recording.duration:.3f} s of intact samples, at least "
-                                       f"{need.min_duration:g} s are needed")
+    _refuse_if_short(where, recording.duration, need.min_duration)
     x = recording.channel("position")
     travel = float(x.max() - x.min())
     if travel < need.min_travel:
