@@ -10,14 +10,21 @@ case by case for ``--rounds`` rounds in the same process, so that every case see
 - ``watched``: the graph without ``--live-view``, and ``scripts/live_view.py --sim-time`` started
   beside it on its domain (the same node), with a WebSocket client (the ``websockets`` package, the
   Foxglove protocol by hand) subscribed to every channel for the whole run; the view relays in
-  batches (its default ``batch_period``, 10 ms);
-- ``watched_per_sample``: the same with ``--batch-period 0``, each sample relayed as it arrives.
+  batches (its default ``batch_period``, 10 ms) at its default ``cpu_policy``, idle (SCHED_IDLE);
+- ``watched_normal``: the same with ``--cpu-policy normal``, the view's threads sharing the CPU with
+  the rig's;
+- ``watched_per_sample``: the same as ``watched`` with ``--batch-period 0``, each sample relayed as it
+  arrives.
+
+The client's thread runs at SCHED_IDLE in every case, as Foxglove started with ``chrt --idle 0`` on the
+rig's machine would (the rig's best case is Foxglove on another machine; its worst, a Foxglove at
+normal priority on the rig's cores, is not measured).
 
 Figures are the plant's own (commands on time, latency p50/p99/max, late samples) plus, when
 watched, the messages the client received and the live view's CPU time (from ``/proc``, from its
 first message on: start-up excluded) per message.
 
-    python benchmarks/live_view.py [--duration 30] [--rounds 2] [--cases off,idle,watched,watched_per_sample]
+    python benchmarks/live_view.py [--duration 30] [--rounds 2] [--cases off,idle,watched,watched_normal,...]
 """
 
 from __future__ import annotations
@@ -44,8 +51,9 @@ from msgs_bridge.domains import pick_free_domain
 from rig_experiments.experiment import ExperimentSpec
 
 RESULTS = Path(__file__).resolve().parent / "results" / "live_view.json"
-CASES = ("off", "idle", "watched", "watched_per_sample")
-WATCHED = {"watched": None, "watched_per_sample": 0.0}  # case -> the standalone view's --batch-period
+CASES = ("off", "idle", "watched", "watched_normal", "watched_per_sample")
+# case -> the standalone view's (--batch-period, --cpu-policy); None: its default
+WATCHED = {"watched": (None, "idle"), "watched_normal": (None, "normal"), "watched_per_sample": (0.0, "idle")}
 ROOT = Path(__file__).resolve().parents[1]
 RIG = "hust"
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
@@ -66,10 +74,10 @@ def _cpu_s(pid: int) -> float | None:
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
-def start_view(port: int, domain_id: int, batch_period: float | None) -> subprocess.Popen[bytes]:
+def start_view(port: int, domain_id: int, batch_period: float | None, cpu_policy: str) -> subprocess.Popen[bytes]:
     """``scripts/live_view.py`` on ``domain_id`` under sim time, listening on ``port``."""
     command = [sys.executable, str(ROOT / "scripts" / "live_view.py"), "--address", str(port), "--domain",
-               str(domain_id), "--sim-time"]
+               str(domain_id), "--sim-time", "--cpu-policy", cpu_policy]
     if batch_period is not None:
         command += ["--batch-period", str(batch_period)]
     return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -130,6 +138,7 @@ class Watcher(threading.Thread):
         self.stop = threading.Event()
 
     def run(self) -> None:
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))  # this thread only (Linux: 0 is the caller)
         asyncio.run(self._watch())
 
     async def _watch(self) -> None:
@@ -176,7 +185,7 @@ def one_run(case: str, duration: float) -> dict[str, Any]:
                               out=Path(out) / "run", realtime=True, domain_id=lease.domain_id,
                               live_view=str(port) if case == "idle" else "")
         if case in WATCHED:
-            view = start_view(port, lease.domain_id, WATCHED[case])
+            view = start_view(port, lease.domain_id, *WATCHED[case])
             watcher = Watcher(port, view.pid)
             watcher.start()
         sampler = CpuSampler() if case == "idle" else None
@@ -225,7 +234,7 @@ def describe(run: dict[str, Any]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=30.0, help="seconds per run")
-    parser.add_argument("--rounds", type=int, default=2, help="rounds of the three cases, alternated")
+    parser.add_argument("--rounds", type=int, default=2, help="rounds of the cases, alternated")
     parser.add_argument("--cases", default=",".join(CASES), help=f"cases to alternate, of {', '.join(CASES)}")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()

@@ -1,7 +1,7 @@
 """Serve a running graph's topics to Foxglove over its WebSocket protocol, next to any running graph.
 
     .venv/bin/python scripts/live_view.py [--address [HOST:]PORT] [--domain N] [--topics T ...] [--sim-time]
-        [--batch-period S]
+        [--batch-period S] [--cpu-policy idle|normal]
 
 Then in Foxglove: Open connection, Foxglove WebSocket, ws://127.0.0.1:8765 (the default; a bare port
 listens on this machine only, 0.0.0.0:PORT on every interface). Join the graph's DDS domain with
@@ -29,6 +29,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sim-time", action="store_true", help="stamp messages with the graph's /clock")
     parser.add_argument("--batch-period", type=float, metavar="S",
                         help="relay what queued every S seconds (default 0.01); 0: each sample as it arrives")
+    parser.add_argument("--cpu-policy", choices=("idle", "normal"), default="idle",
+                        help="idle (default): the view runs only on CPU the graph leaves (SCHED_IDLE)")
     args = parser.parse_args(argv)
     try:
         host, port = parse_address(args.address)
@@ -37,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ParameterError, DomainError) as exc:
         parser.error(str(exc))
     ros_args = ["live_view", "--ros-args", "-p", f"host:={host}", "-p", f"port:={port}",
-                "-p", f"follow_clock:={'true' if args.sim_time else 'false'}"]
+                "-p", f"follow_clock:={'true' if args.sim_time else 'false'}", "-p", f"cpu_policy:={args.cpu_policy}"]
     if args.batch_period is not None:
         ros_args += ["-p", f"batch_period:={args.batch_period!r}"]
     if args.topics:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import os
 import re
 import socket
 import struct
@@ -267,7 +268,8 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
                                "--live-view", str(port)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True)
     alone = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "live_view.py"), "--address", str(other),
-                              "--topics", "/hust/position", "/hust/reference", "--batch-period", "0"], env=env,
+                              "--topics", "/hust/position", "/hust/reference", "--batch-period", "0",
+                              "--cpu-policy", "normal"], env=env,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ros.init(["observer"], domain_id=int(env["ROS_DOMAIN_ID"]))
     try:
@@ -277,6 +279,9 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
         _steady_readers(node, "/hust/position", 2)  # the watched topic gets the one reader
         _steady_readers(node, "/hust/ground_truth", 0)  # an unwatched one none
         channel, from_script, times = asyncio.run(_receive(other, "/hust/reference", 3))
+        # serving, the launched view runs at SCHED_IDLE (its default) in every thread, the script's at normal
+        assert thread_policies(_view_pids(launch.pid)) == {os.SCHED_IDLE}
+        assert thread_policies([alone.pid]) == {os.SCHED_OTHER}
     finally:
         ros.try_shutdown()
         for process in (alone, launch):
@@ -289,6 +294,26 @@ def test_the_standalone_view_serves_a_launch_graph_with_its_own_option_and_reads
     assert "relaying each sample as it arrives" in alone_err
     assert re.search(r"\d+ messages relayed$", alone_err, re.MULTILINE)  # per sample: no batch count
     assert "Traceback" not in alone_err
+
+
+def _view_pids(launcher: int) -> list[int]:
+    """The pids of the live views the launcher ``launcher`` started (its children named live_view)."""
+    children = (Path("/proc") / str(launcher) / "task" / str(launcher) / "children").read_text().split()
+    return [int(pid) for pid in children
+            if b"live_view" in (Path("/proc") / pid / "cmdline").read_bytes()]
+
+
+def thread_policies(pids: list[int]) -> set[int]:
+    """The scheduling policies of every thread of the processes ``pids``."""
+    assert pids
+    policies = set()
+    for pid in pids:
+        for task in os.listdir(f"/proc/{pid}/task"):
+            try:
+                policies.add(os.sched_getscheduler(int(task)))
+            except ProcessLookupError:
+                pass  # the thread ended between the listing and the call
+    return policies
 
 
 async def _channels_of(port: int, topic: str) -> dict[str, dict[str, Any]]:

@@ -16,7 +16,8 @@ It does not disturb the rig: channels are advertised from the graph's discovery 
 topic's DDS subscription is made only when a client first subscribes to its channel (and kept after
 that), so with no client watching, the graph carries not one delivery more. It subscribes best effort
 (no acknowledgements back to the writers, no history kept for it), takes no part in lock-step (no
-node waits for it) and publishes nothing, so the graph's ownership checks never see it. A message is
+node waits for it) and publishes nothing, so the graph's ownership checks never see it. Its threads
+run at SCHED_IDLE (``cpu_policy``), on CPU the rig's processes leave. A message is
 only copied to the server while a client is subscribed to its channel. Clients that vanish, subscribe
 to unknown channels or send malformed messages are the server's to refuse; the graph goes on.
 
@@ -43,6 +44,7 @@ from typing import Any
 from msgs_bridge.errors import DomainError, ParameterError
 from msgs_bridge.node_params import refuse_undeclared_overrides
 from msgs_bridge.params import flatten, from_mapping, param
+from msgs_bridge.simtime import idle_threads
 
 CLOCK_TOPIC = "/clock"
 CDR_HEADER_BYTES = 4  # the encapsulation header before a serialized message's fields
@@ -72,6 +74,11 @@ class LiveViewParameters:
                                 doc="how often the samples queued since the last batch are taken and relayed "
                                     "together (dds backend; one wake-up per batch instead of per sample); 0 "
                                     "relays each sample as it arrives, as under rclpy always")
+    cpu_policy: str = param("idle", choices=("idle", "normal"),
+                            doc="scheduling of the view's threads: idle (SCHED_IDLE, the default) runs them only "
+                                "on CPU the rig's processes leave, so watching cannot delay a sample or a "
+                                "command; normal shares the CPU with them (on a loaded 2-core machine that "
+                                "costs a watched realtime rig about half its commands on time)")
     queue_depth: int = param(100, low=1, doc="history depth of every subscription (messages); must hold what "
                                              "arrives in a batch_period and the timer's lateness")
 
@@ -156,6 +163,8 @@ class LiveView:
         self.node, self.ros, self._foxglove = node, ros, foxglove
         self.params = _read_parameters(node)
         refuse_undeclared_overrides(node)
+        if self.params.cpu_policy == "idle":  # before the server's threads start: they inherit it
+            idle_threads()
         self.follow_clock = self.params.follow_clock or bool(node.get_parameter("use_sim_time").value)
         self._wanted = frozenset(node.resolve_topic_name(t) for t in self.params.topics)
         self._definitions = TypeDefinitions()

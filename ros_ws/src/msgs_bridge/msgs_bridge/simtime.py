@@ -124,6 +124,24 @@ def fifo_threads(priority: int, what: str = "cpu_priority", pid: int | None = No
     return previous
 
 
+def idle_threads(what: str = "cpu_policy") -> int:
+    """Every thread of this process at SCHED_IDLE (threads it starts later inherit it); how many.
+
+    A SCHED_IDLE thread runs only on a core that nothing else wants (sched(7)), so an observer of a
+    realtime graph (the live view) takes only the CPU the rig's processes leave. Any process may lower
+    itself to it; ParameterError naming ``what`` if the kernel refuses.
+    """
+    tasks = list(map(int, os.listdir("/proc/self/task")))
+    try:
+        for task in tasks:
+            os.sched_setscheduler(task, os.SCHED_IDLE, os.sched_param(0))
+    except ProcessLookupError:
+        pass  # a thread ended between the listing and the call
+    except (OSError, AttributeError) as exc:
+        raise ParameterError(f"{what} = idle: cannot set SCHED_IDLE ({exc}); set {what} to normal") from None
+    return len(tasks)
+
+
 # The kernel's PM QoS CPU wake-up latency request (Documentation/power/pm_qos_interface.rst).
 CPU_DMA_LATENCY = "/dev/cpu_dma_latency"
 
