@@ -23,6 +23,7 @@ builds an environment once this module is imported.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -133,6 +134,18 @@ def _position_channel(interface: RigInterface, joint: str) -> str:
     raise ParameterError(f"rig interface: no position sensor for the tracked joint '{joint}'")
 
 
+def action_array(action: Any, shape: tuple[int, ...], what: str, channels: str) -> np.ndarray:
+    """``action`` as float64 of ``shape``; ParameterError naming ``what`` and its ``channels`` otherwise."""
+    try:
+        command = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{what} must be {math.prod(shape)} numbers ({channels}) of shape {shape}, "
+                             f"got {action!r}") from None
+    if command.shape != shape:
+        raise ParameterError(f"{what} must have shape {shape} ({channels}), got shape {command.shape}")
+    return command
+
+
 class RigEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     """One rig as a Gymnasium environment (see the module docstring).
 
@@ -239,14 +252,8 @@ class RigEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         return [float(readings[c]) for c in self.sensor_channels] + reference, truth
 
     def _checked_action(self, action: Any) -> np.ndarray:
-        try:
-            command = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ParameterError(f"action of rig '{self.rig_name}' must be {len(self.action_names)} numbers "
-                                 f"({', '.join(self.action_names)}), got {action!r}") from None
-        if command.shape != self.action_space.shape:
-            raise ParameterError(f"action of rig '{self.rig_name}' must have shape {self.action_space.shape} "
-                                 f"({', '.join(self.action_names)}), got shape {command.shape}")
+        command = action_array(action, self.action_space.shape, f"action of rig '{self.rig_name}'",
+                               ", ".join(self.action_names))
         if not np.isfinite(command).all():
             bad = [name for name, value in zip(self.action_names, command, strict=True) if not np.isfinite(value)]
             raise ParameterError(f"action of rig '{self.rig_name}': {', '.join(bad)} not finite ({command.tolist()})")

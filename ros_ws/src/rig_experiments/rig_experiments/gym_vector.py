@@ -38,7 +38,15 @@ from plant_nodes.io_timing import IoTimingParams, load_io_timing
 from plant_nodes.models.hust import HustParams, load_hust_params
 from plant_nodes.models.hust_batch import TRUTH_NAMES, HustBatch, HustBatchSensors, check_batch_size
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
-from rig_experiments.gym_env import NOISE_OVERRIDES, SEED_LIMIT, SENSOR_SEED, EnvParams, RigEnv, check_seed
+from rig_experiments.gym_env import (
+    NOISE_OVERRIDES,
+    SEED_LIMIT,
+    SENSOR_SEED,
+    EnvParams,
+    RigEnv,
+    action_array,
+    check_seed,
+)
 
 BATCH_RIGS = ("hust",)
 PARAMS_CACHE_SIZE = 1024  # parameter sets kept for automatic resets
@@ -203,15 +211,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
 
     # -- helpers ----------------------------------------------------------------------------------
     def _checked_actions(self, actions: Any, stepping: np.ndarray) -> np.ndarray:
-        names = self.template.action_names
-        try:
-            command = np.asarray(actions, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ParameterError(f"actions of rig '{self.rig_name}' must be {self.action_space.shape} numbers "
-                                 f"({', '.join(names)} per sub-environment), got {actions!r}") from None
-        if command.shape != self.action_space.shape:
-            raise ParameterError(f"actions of rig '{self.rig_name}' must have shape {self.action_space.shape} "
-                                 f"({', '.join(names)} per sub-environment), got shape {command.shape}")
+        command = action_array(actions, self.action_space.shape, f"actions of rig '{self.rig_name}'",
+                               f"{', '.join(self.template.action_names)} per sub-environment")
         bad = np.flatnonzero(stepping & ~np.isfinite(command).all(axis=1)) if not np.isfinite(command).all() else ()
         if len(bad):
             raise ParameterError(f"actions of rig '{self.rig_name}' not finite for sub-environments {bad.tolist()}")
