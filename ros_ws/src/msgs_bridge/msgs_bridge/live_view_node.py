@@ -183,7 +183,7 @@ class LiveView:
         self._refused: set[str] = set()
         self._now_ns = 0
         self._clock_moved = False
-        self._batched: list[tuple[str, Any]] = []  # (topic, subscription taken from the executor) when batching
+        self._batched: dict[Any, str] = {}  # subscription taken from the executor -> its topic, when batching
         self.batching = self.params.batch_period > 0 and hasattr(node, "take_over")
         self.relayed = 0
         self.batches = 0  # batches that relayed at least one message
@@ -259,7 +259,7 @@ class LiveView:
                                                      raw=True)
         self._subscriptions[topic] = subscription
         if self.batching:  # from now on its samples wait for relay_batch (one it already had was relayed)
-            self._batched.append((topic, self.node.take_over(subscription)))
+            self._batched[self.node.take_over(subscription)] = topic
             if self._batch_timer is None:
                 self._batch_timer = self.node.create_timer(self.params.batch_period, self.relay_batch,
                                                            clock=self._steady)
@@ -273,11 +273,9 @@ class LiveView:
         cost is shared by the batch. Merging by source timestamp keeps each message after the ``/clock``
         tick published before it, so sim-time log times are those of per-sample relaying.
         """
-        waiting = [(info.source_timestamp, topic, data)
-                   for topic, held in self._batched for data, info in held.take()]
-        waiting.sort(key=lambda sample: sample[0] or 0)  # stable: one topic's samples stay in order
         relayed = self.relayed
-        for stamp, topic, data in waiting:
+        for held, data, stamp in self.node.take_in_publication_order(list(self._batched)):
+            topic = self._batched[held]
             self._relay(topic, self._channels[topic], data, stamp)
         self._broadcast_time()
         self.batches += self.relayed > relayed

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import inspect
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
 from cyclonedds.core import DDSException, GuardCondition, InstanceState, ReadCondition, SampleState, ViewState, WaitSet
 
@@ -460,17 +460,17 @@ class Node:
         of the /clock ticks taken before them. Writers stamp samples with the host's clock when
         they publish, so on one host this order is the order in which they were published.
         """
-        waiting = []
-        for subscription in list(self.subscriptions):
-            taken = subscription.take()
-            if taken:
-                waiting.extend((info.source_timestamp, i, data, subscription)
-                               for i, (data, info) in enumerate(taken))
-        if len(waiting) > 1:
-            waiting.sort(key=_publication_order)
-        for stamp, _index, data, subscription in waiting:
+        waiting = in_publication_order(list(self.subscriptions))
+        for subscription, data, stamp in waiting:
             subscription.deliver(data, stamp)
         return len(waiting)
+
+    def take_in_publication_order(self, held: Sequence[OwnThreadSubscription]) -> list[
+            tuple[OwnThreadSubscription, bytes, int | None]]:
+        """Every sample waiting on the subscriptions ``held`` (taken from the executor by :meth:`take_over`),
+        as (subscription, XCDR1 bytes, source timestamp), merged as the executor merges its own: for a
+        caller that polls several readers on its own schedule (the live view's batches)."""
+        return in_publication_order(held)
 
     def _wait_budget_ns(self, timeout_sec: float | None) -> int:
         budget = 10**18 if timeout_sec is None else round(timeout_sec * 1e9)
@@ -496,9 +496,24 @@ class Node:
         self.timers.clear()
 
 
-def _publication_order(item: tuple[int, int, bytes, Subscription]) -> tuple[int, int]:
-    """Source timestamp, then the order in which one reader returned its samples."""
-    return item[0], item[1]
+class _Takes(Protocol):
+    def take(self) -> list[tuple[bytes, Any]]: ...
+
+
+_R = TypeVar("_R", bound=_Takes)
+
+
+def in_publication_order(readers: Sequence[_R]) -> list[tuple[_R, bytes, int | None]]:
+    """Every sample waiting on ``readers`` as (reader, bytes, source timestamp), all readers merged in
+    source-timestamp order (a stable sort: samples stamped alike keep the order they were taken in)."""
+    waiting = [(info.source_timestamp, reader, data) for reader in readers for data, info in reader.take()]
+    if len(waiting) > 1:
+        waiting.sort(key=_source_timestamp)
+    return [(reader, data, stamp) for stamp, reader, data in waiting]
+
+
+def _source_timestamp(item: tuple[int | None, Any, bytes]) -> int:
+    return item[0] or 0
 
 
 def _argument_sets(global_args: RosArgs | None, cli_args: list[str] | None) -> list[RosArgs]:
