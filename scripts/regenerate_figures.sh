@@ -70,9 +70,12 @@ run scripts/hust_robustness.py --out "$OUT/hust_robustness"
 run scripts/autarep_robustness.py --out "$OUT/autarep_robustness"
 run scripts/fetsm_robustness.py --out "$OUT/fetsm_robustness"
 # Identification from a bag (issue 19: docs/identification.md). Over topics in lock-step (the bags are real
-# runs), not in process like the rest; about 4 min for the three seeds.
-MSGS_BRIDGE_BACKEND=${MSGS_BRIDGE_BACKEND:-dds} ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST} \
-  run scripts/identification_validation.py --rig hust --seeds 3 5 8 --out "$OUT/identification"
+# runs), not in process like the rest; about 4 min (hust) and 6 min (zju) for the three seeds.
+for rig in hust zju; do
+  folder=identification$([ "$rig" = hust ] || echo "_$rig")
+  MSGS_BRIDGE_BACKEND=${MSGS_BRIDGE_BACKEND:-dds} ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST} \
+    run scripts/identification_validation.py --rig "$rig" --seeds 3 5 8 --out "$OUT/$folder"
+done
 if [ "$GOLDEN" = 1 ]; then
   run scripts/golden_figures.py --write
 fi
