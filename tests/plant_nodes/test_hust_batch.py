@@ -11,7 +11,8 @@ from numpy.testing import assert_array_equal
 from msgs_bridge.errors import ParameterError
 from plant_nodes.errors import CommandError, PlantDivergedError
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
-from plant_nodes.models.hust_batch import NOISE_BLOCK, HustBatch, HustBatchSensors
+from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.sensors.analog_batch import NOISE_BLOCK
 from plant_nodes.sensors.hust import HustSensors
 
 N_PLANTS, N_PERIODS = 6, 300  # 300 periods: past one noise block (256), so the refill is covered too

@@ -34,10 +34,10 @@ from msgs_bridge.errors import ParameterError
 from plant_nodes.errors import CommandError, PlantDivergedError
 from plant_nodes.models import hust, lugre
 from plant_nodes.models.hust import HustModel, HustParams
-from plant_nodes.sensors.analog import AnalogSensors, _measure
+from plant_nodes.sensors.analog import AnalogSensors
+from plant_nodes.sensors.analog_batch import AnalogBatch, check_seed
 from plant_nodes.sensors.hust import HustSensorParams
 
-NOISE_BLOCK = 256  # periods of noise drawn ahead per plant (one generator call per plant per block)
 TRUTH_NAMES = ("position", "velocity", "p1", "p2", "friction", "bristle")
 
 
@@ -235,7 +235,8 @@ class HustBatchSensors:
 
     Plant i's generator is ``numpy.random.default_rng(params[i].seed)`` and its calibration errors are
     drawn by the single plant's :class:`~plant_nodes.sensors.analog.AnalogSensors`, so its readings are
-    :class:`~plant_nodes.sensors.hust.HustSensors`' with the same parameters, bit for bit.
+    :class:`~plant_nodes.sensors.hust.HustSensors`' with the same parameters, bit for bit
+    (:class:`~plant_nodes.sensors.analog_batch.AnalogBatch`).
     """
 
     NAMES = ("position", "p1", "p2")
@@ -247,54 +248,21 @@ class HustBatchSensors:
         if patm.shape != (n,):
             raise ParameterError(f"HustBatchSensors: atmospheric_pressure must have one value per plant ({n}), got "
                                  f"shape {patm.shape}")
-        self._tables = np.empty((n, 10, 3))
-        self._std = np.zeros((n, 3))
-        self._rngs: list[np.random.Generator | None] = [None] * n
-        self._noise = np.zeros((n, NOISE_BLOCK, 3))
-        self._next = np.zeros(n, dtype=np.int64)
-        self._rows = np.arange(n)
+        self._banks = AnalogBatch(n, len(self.NAMES))
         for i, p in enumerate(params):
             self.reset_plant(i, p, float(patm[i]))
 
     def __len__(self) -> int:
-        return self._tables.shape[0]
+        return len(self._banks)
 
     def reset_plant(self, i: int, params: HustSensorParams, atmospheric_pressure: float) -> None:
         """Plant ``i``'s sensors rebuilt from ``params``: generator seeded anew, calibration drawn, noise refilled."""
-        seed = params.seed
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ParameterError(f"HustBatchSensors: plant {i}'s sensors.seed must be a non-negative integer, "
-                                 f"got {seed!r}")
-        rng = np.random.default_rng(params.seed)
+        rng = np.random.default_rng(check_seed(params.seed, f"HustBatchSensors: plant {i}'s sensors.seed"))
         bank = AnalogSensors((params.position, params.pressure, params.pressure),
                              calibration_error=params.calibration_error, noise=params.noise, rng=rng,
                              gauge=(0.0, atmospheric_pressure, atmospheric_pressure))
-        self._tables[i] = bank._table
-        self._rngs[i] = rng if params.noise else None
-        self._std[i] = bank._noise_std if params.noise else 0.0
-        self._refill(i)
-
-    def _refill(self, i: int) -> None:
-        rng = self._rngs[i]
-        if rng is None:
-            self._noise[i] = 0.0
-        else:  # the single bank's noise_std * standard_normal(3), a block of periods at once
-            self._noise[i] = self._std[i] * rng.standard_normal((NOISE_BLOCK, 3))
-        self._next[i] = 0
+        self._banks.adopt(i, bank, rng, params.noise)
 
     def sample(self, truth: np.ndarray) -> np.ndarray:
         """Readings [position [m], p1, p2 [Pa abs]] (N, 3) of rows [x, v, p1, p2, ...] (state or truth rows)."""
-        out = np.empty((len(self), 3))
-        _measure_batch(np.ascontiguousarray(truth[:, [0, 2, 3]]), self._noise, self._next, self._tables, out)
-        for i in np.flatnonzero(self._next == NOISE_BLOCK):
-            self._refill(int(i))
-        return out
-
-
-@njit(cache=True)
-def _measure_batch(values: np.ndarray, noise: np.ndarray, nxt: np.ndarray, tables: np.ndarray,
-                   out: np.ndarray) -> None:
-    """The single bank's chain per plant, with the plant's next noise row (then advanced)."""
-    for i in range(values.shape[0]):
-        _measure(values[i], noise[i, nxt[i]], tables[i], out[i])
-        nxt[i] += 1
+        return self._banks.sample(truth[:, [0, 2, 3]])
