@@ -1,4 +1,4 @@
-"""Aggregate real-time factor of the hust batch form beside the single-plant loop, in one process, on one core.
+"""Aggregate real-time factor of the hust and zju batch forms beside the single-plant loop, in one process, on one core.
 
 Loops, each over ``--seconds`` of rig time, alternated for ``--rounds`` rounds, best round kept:
 
@@ -13,7 +13,12 @@ a law) turns the position reading into the two valve voltages, u = 2.5 -+ kp (r 
 config/gym_env.yaml. Figures per integrator (``--methods``; rk4 is the default): wall time per period,
 per plant-step, and the aggregate real-time factor N * rig time / wall time (one process: one core).
 
+With ``--rigs`` including zju: ``single`` and ``batch`` N for the zju plant (ZjuModel + ZjuSensors against
+ZjuBatch + ZjuBatchSensors; RK4, its only integrator; no vector environment yet), the law
+u = 5 + kp (r - y) on its mismatch draws, tracking the same sine about mid-stroke.
+
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
+        [--rigs hust,zju]
 """
 
 from __future__ import annotations
@@ -33,8 +38,11 @@ from machine import machine_description, write_figures
 
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
+from plant_nodes.models.zju_batch import ZjuBatch, ZjuBatchSensors
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from plant_nodes.sensors.hust import HustSensors
+from plant_nodes.sensors.zju import make_sensors as make_zju_sensors
 from rig_experiments.gym_env import RigEnv
 from rig_experiments.gym_vector import RigVectorEnv
 
@@ -44,6 +52,8 @@ KP = 20.0  # V/m: 0.1 m of error opens each valve by 2 V (the benchmark's law; n
 NULL = 2.5
 WARM_UP_PERIODS = 20
 SINE = (0.15, 0.1, 0.5)  # offset (m), amplitude (m), frequency (Hz): config/gym_env.yaml's hust reference
+ZJU_KP, ZJU_NULL = 50.0, 5.0  # V/m, V: 0.1 m of error moves the zju valve 5 V off its null (the benchmark's law)
+ZJU_SINE = (0.0, 0.1, 0.5)  # the same sine about the zju cylinder's mid-stroke (x = 0)
 
 
 def plant_params(n: int, method: str) -> list[HustParams]:
@@ -56,9 +66,9 @@ def plant_params(n: int, method: str) -> list[HustParams]:
     return plants
 
 
-def reference(period: float, n: int) -> np.ndarray:
+def reference(period: float, n: int, sine: tuple[float, float, float] = SINE) -> np.ndarray:
     t = np.arange(n + 1) * period
-    offset, amplitude, frequency = SINE
+    offset, amplitude, frequency = sine
     return offset + amplitude * np.sin(2.0 * np.pi * frequency * t)
 
 
@@ -90,6 +100,41 @@ def batch_loop(params: list[HustParams], r: np.ndarray) -> float:
         batch.step(u, h)
     if batch.diverged.size:
         raise RuntimeError(f"plants {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def zju_plant_params(n: int) -> list[ZjuParams]:
+    """n zju plants: plant i drawn by the mismatch scenario under seed i, sensor seed i, noise on."""
+    return [load_zju_params(overrides={**draw_choice("zju", ScenarioChoice("mismatch", i, 1.0)).overrides,
+                                       "sensors.noise": True, "sensors.seed": i}) for i in range(n)]
+
+
+def zju_single_loop(params: ZjuParams, r: np.ndarray) -> float:
+    """Seconds for len(r) - 1 periods of one zju plant and its sensors with the law."""
+    model, sensors = ZjuModel(params), make_zju_sensors(params)
+    h = params.period
+    u = np.empty(1)
+    start = time.perf_counter()
+    for k in range(len(r) - 1):
+        y = sensors.sample(model.truth())["position"]
+        u[0] = ZJU_NULL + ZJU_KP * (r[k] - y)
+        model.step(u, h)
+    return time.perf_counter() - start
+
+
+def zju_batch_loop(params: list[ZjuParams], r: np.ndarray) -> float:
+    """Seconds for len(r) - 1 periods of the zju batch and its sensors with the law as array code."""
+    batch = ZjuBatch(params)
+    sensors = ZjuBatchSensors([p.sensors for p in params], [p.pneumatics.atmospheric_pressure for p in params])
+    h = params[0].period
+    u = np.empty((len(params), 1))
+    start = time.perf_counter()
+    for k in range(len(r) - 1):
+        y = sensors.sample(batch.truth_array())[:, 0]
+        u[:, 0] = ZJU_NULL + ZJU_KP * (r[k] - y)
+        batch.step(u, h)
+    if batch.diverged.size:
+        raise RuntimeError(f"zju plants {batch.diverged.tolist()} diverged")
     return time.perf_counter() - start
 
 
@@ -141,6 +186,28 @@ def measure(method: str, seconds: float, rounds: int, sizes: list[int], sync_siz
     return out
 
 
+def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
+    """The zju single loop and batches, alternated round by round, best round kept."""
+    plants = zju_plant_params(max(sizes))
+    period = plants[0].period
+    n = round(seconds / period)
+    r = reference(period, n, ZJU_SINE)
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {
+        "single": (1, lambda m: zju_single_loop(plants[0], r[:m + 1]))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: zju_batch_loop(plants[:s], r[:m + 1]))
+    for _size, run in cases.values():
+        run(WARM_UP_PERIODS)
+    best: dict[str, float] = {}
+    for _ in range(rounds):
+        for name, (_size, run) in cases.items():
+            best[name] = min(best.get(name, np.inf), run(n))
+    out: dict[str, object] = {"rig": "zju", "method": "rk4", "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="rig time per loop (s)")
@@ -148,6 +215,7 @@ def main() -> int:
     parser.add_argument("--sizes", default="1,10,100,300", help="comma-separated batch sizes")
     parser.add_argument("--sync-size", type=int, default=10, help="SyncVectorEnv size for comparison (0: none)")
     parser.add_argument("--methods", default="rk4,dopri5", help="comma-separated integrator methods")
+    parser.add_argument("--rigs", default="hust,zju", help="comma-separated rigs, of hust and zju")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
     try:
@@ -156,14 +224,22 @@ def main() -> int:
         parser.error(f"--sizes must be comma-separated integers, got {args.sizes!r}")
     if any(s < 1 for s in sizes) or args.seconds <= 0.0 or args.rounds < 1 or args.sync_size < 0:
         parser.error("--sizes must be >= 1, --seconds > 0, --rounds >= 1, --sync-size >= 0")
+    rigs = args.rigs.split(",")
+    if not set(rigs) <= {"hust", "zju"}:
+        parser.error(f"--rigs must name hust and/or zju, got {args.rigs!r}")
     machine = machine_description()
     results = []
-    for method in args.methods.split(","):
-        result = measure(method, args.seconds, args.rounds, sizes, args.sync_size)
+    runs = [(lambda m=method: measure(m, args.seconds, args.rounds, sizes, args.sync_size))
+            for method in args.methods.split(",")] if "hust" in rigs else []
+    if "zju" in rigs:
+        runs.append(lambda: measure_zju(args.seconds, args.rounds, sizes))
+    for run in runs:
+        result = run()
         results.append(result)
+        label = f"{result.get('rig', 'hust')} {result['method']}"
         for name, row in result.items():
             if isinstance(row, dict):
-                print(f"{method:6s} {name:11s} {row['us_per_period']:9.1f} us/period  "
+                print(f"{label:11s} {name:11s} {row['us_per_period']:9.1f} us/period  "
                       f"{row['us_per_plant_step']:7.2f} us/plant-step  {row['aggregate_real_time_factor']:8.1f}x")
     write_figures({"benchmark": "batch", "machine": machine, "seconds": args.seconds, "rounds": args.rounds,
                    "target_aggregate_real_time_factor": TARGET_AGGREGATE, "load_average_end": list(os.getloadavg()),
