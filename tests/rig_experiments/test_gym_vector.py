@@ -1,4 +1,4 @@
-"""The hust vector environment on the batch form: each sub-environment equals RigEnv with its seeds and actions."""
+"""The vector environments on the batch forms: each sub-environment equals RigEnv with its seeds and actions."""
 
 from __future__ import annotations
 
@@ -18,32 +18,42 @@ N_ENVS = 4
 # mismatch scenario, a plant drawn per env and reset (nominal: the plants stay, only the sensors are reseeded)
 MISMATCH = {"episode": 0.05, "scenario": "mismatch", "sensor_noise": True}
 NOMINAL = {"episode": 0.05, "sensor_noise": True}
+# zju: the scripted position fault of its sensors (Meng 2014 Fig. 20) inside each episode, so that the sensor
+# batch is given each sub-environment's sample time
+ZJU_FAULT = {"sensors.position_fault_step": 0.002, "sensors.position_fault_start": 0.01,
+             "sensors.position_fault_end": 0.03}
 
 
-def _actions(n_steps: int) -> np.ndarray:
-    """Valve voltages (steps, envs, 2) moving the piston both ways, some beyond 0-5 V (clamped by the guard)."""
+def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
+    """Valve voltages (steps, envs, channels) moving the piston both ways, some beyond the command's range
+    (clamped by the guard)."""
     rng = np.random.default_rng(11)
-    return rng.uniform(-0.5, 5.5, (n_steps, N_ENVS, 2))
+    low, high = env.single_action_space.low, env.single_action_space.high
+    return rng.uniform(low - 0.5, high + 0.5, (n_steps, *env.action_space.shape))
 
 
-@pytest.mark.parametrize(("seed", "overrides"), [(7, MISMATCH), ([3, 1, 4, 1], NOMINAL)])
-def test_every_sub_environment_equals_rig_env(seed: int | list[int], overrides: dict[str, object]) -> None:
-    vector = RigVectorEnv("hust", N_ENVS, overrides=overrides)
-    reference = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=overrides)
+@pytest.mark.parametrize(("rig", "seed", "overrides", "plant"), [
+    ("hust", 7, MISMATCH, {}), ("hust", [3, 1, 4, 1], NOMINAL, {}), ("zju", 7, MISMATCH, ZJU_FAULT),
+    ("zju", [3, 1, 4, 1], NOMINAL, {})])
+def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], overrides: dict[str, object],
+                                              plant: dict[str, object]) -> None:
+    vector = RigVectorEnv(rig, N_ENVS, overrides=overrides, plant_overrides=plant)
+    reference = gymnasium.vector.SyncVectorEnv([lambda: RigEnv(rig, overrides=overrides, plant_overrides=plant)
                                                 for _ in range(N_ENVS)])
     observations, info = vector.reset(seed=seed)
     expected, expected_info = reference.reset(seed=seed)
     assert_array_equal(observations, expected)
     assert_array_equal(info["seed"], expected_info["seed"])
     ends = 0
-    for k, action in enumerate(_actions(130)):
+    for k, action in enumerate(_actions(vector, 130)):
         got = vector.step(action)
         want = reference.step(action)
         for name, a, b in zip(("observation", "reward", "terminated", "truncated"), got[:4], want[:4], strict=True):
             assert_array_equal(a, b, err_msg=f"{name} at step {k}")
         for key in ("t", "k", "command"):
             assert_array_equal(got[4][key], want[4][key], err_msg=f"info[{key!r}] at step {k}")
-        assert_array_equal(got[4]["truth"]["p1"], want[4]["truth"]["p1"])
+        for name in got[4]["truth"]:
+            assert_array_equal(got[4]["truth"][name], want[4]["truth"][name], err_msg=f"truth {name} at step {k}")
         assert_array_equal(got[4]["clamped"], want[4].get("_command_message", np.zeros(N_ENVS, dtype=bool)))
         if "seed" in want[4]:  # an automatic reset drew the plant under the sub-environment's next seed
             assert_array_equal(got[4]["_seed"], want[4]["_seed"])
@@ -51,12 +61,14 @@ def test_every_sub_environment_equals_rig_env(seed: int | list[int], overrides: 
         ends += int(got[3].sum())
         assert vector.observation_space.contains(got[0])
     assert ends == 2 * N_ENVS  # every sub-environment truncated twice and reset after each
-    assert observations.shape == (N_ENVS, 7) and vector.observation_space.shape == (N_ENVS, 7)
+    assert observations.shape == vector.observation_space.shape == (N_ENVS, *RigEnv(rig).observation_space.shape)
 
 
 def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None:
     vector = gymnasium.make_vec("servo_rigs/hust-v0", num_envs=3)
     assert isinstance(vector.unwrapped, RigVectorEnv)
+    zju = gymnasium.make_vec("servo_rigs/zju-v0", num_envs=2).unwrapped
+    assert isinstance(zju, RigVectorEnv) and zju.rig_name == "zju" and zju.action_space.shape == (2, 1)
     env = vector.unwrapped
     env.reset(seed=0)
     bad = env._plant(1)  # a far too long RK4 sub-step on a tiny chamber: plant 1 diverges
@@ -82,7 +94,7 @@ def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None
 @pytest.mark.parametrize(("build", "match"), [
     (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
     (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
-    (lambda: RigVectorEnv("zju", 2), "rig 'zju' has no batch form"),
+    (lambda: RigVectorEnv("two_link", 2), "rig 'two_link' has no batch form"),
     (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
 ])
 def test_bad_vector_environments_are_named(build: object, match: str) -> None:

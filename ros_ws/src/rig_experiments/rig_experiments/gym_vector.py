@@ -1,28 +1,31 @@
 """A Gymnasium vector environment on a rig's batch form: N sub-environments, one compiled plant call per step.
 
 :class:`RigVectorEnv` is N copies of :class:`~rig_experiments.gym_env.RigEnv` stepped together: the
-plants are one :class:`~plant_nodes.models.hust_batch.HustBatch` and their sensors one
-:class:`~plant_nodes.models.hust_batch.HustBatchSensors`, the command path (range check, clamp, DAC)
-and the reward are array code over the sub-environments. Sub-environment i gives what ``RigEnv`` gives
-with the same seeds and actions, bit for bit (tests/rig_experiments/test_gym_vector.py): seeds as
-``gymnasium.vector.SyncVectorEnv`` hands them out (an int s: s, s + 1, ...; a list: one per
-sub-environment), each sub-environment's own generator for the seeds of its automatic resets, the
-scenario drawn and the sensors seeded per plant as ``RigEnv`` draws and seeds them.
+plants are one batch of the rig (:class:`~plant_nodes.models.hust_batch.HustBatch`,
+:class:`~plant_nodes.models.zju_batch.ZjuBatch`) and their sensors one batch of its sensors, the command
+path (range check, clamp, DAC) and the reward are array code over the sub-environments.
+Sub-environment i gives what ``RigEnv`` gives with the same seeds and actions, bit for bit
+(tests/rig_experiments/test_gym_vector.py): seeds as ``gymnasium.vector.SyncVectorEnv`` hands them
+out (an int s: s, s + 1, ...; a list: one per sub-environment), each sub-environment's own generator
+for the seeds of its automatic resets, the scenario drawn and the sensors seeded per plant as
+``RigEnv`` draws and seeds them.
 
 Autoreset is Gymnasium's default, ``AutoresetMode.NEXT_STEP``: the step after a sub-environment's
 episode ended resets it (its action is ignored, reward 0, neither terminated nor truncated). One
 difference from ``RigEnv``, where a diverged plant raises PlantDivergedError: here the diverged
 sub-environment's episode terminates (``info["diverged"]`` marks it) and the others go on.
 
-Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust), with the ideal
-I/O timing (the command of sample k applies at t_k for one whole period, as the paper's simulation);
-``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it.
+Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust and zju), with the
+ideal I/O timing (the command of sample k applies at t_k for one whole period, as the paper's
+simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
+holds the batch's truth signals (:data:`~plant_nodes.models.zju_batch.TRUTH_NAMES` for zju: not the
+chamber temperatures and the spool, which RigEnv's info also has).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from dataclasses import replace
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 from typing import Any
 
@@ -35,8 +38,10 @@ from gymnasium.vector.utils import batch_space
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
-from plant_nodes.models.hust import HustParams, load_hust_params
-from plant_nodes.models.hust_batch import TRUTH_NAMES, HustBatch, HustBatchSensors, check_batch_size
+from plant_nodes.models import hust_batch, zju_batch
+from plant_nodes.models.hust import load_hust_params
+from plant_nodes.models.hust_batch import check_batch_size
+from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from rig_experiments.gym_env import (
     NOISE_OVERRIDES,
@@ -48,15 +53,33 @@ from rig_experiments.gym_env import (
     check_seed,
 )
 
-BATCH_RIGS = ("hust",)
 PARAMS_CACHE_SIZE = 1024  # parameter sets kept for automatic resets
 
 
+@dataclass(frozen=True)
+class BatchForm:
+    """What a rig's vector environment is built of: its parameter loader, batch, sensor batch, truth names."""
+
+    load: Callable[..., Any]
+    batch: type
+    sensors: type
+    truth_names: tuple[str, ...]
+    timed_sensors: bool  # the sensors take each plant's sample time (a scripted fault), as Rig.sample gives it
+
+
+BATCH_FORMS = {
+    "hust": BatchForm(load_hust_params, hust_batch.HustBatch, hust_batch.HustBatchSensors, hust_batch.TRUTH_NAMES,
+                      False),
+    "zju": BatchForm(load_zju_params, zju_batch.ZjuBatch, zju_batch.ZjuBatchSensors, zju_batch.TRUTH_NAMES, True),
+}
+BATCH_RIGS = tuple(BATCH_FORMS)
+
+
 @lru_cache(maxsize=PARAMS_CACHE_SIZE)
-def _hust_params(overrides: tuple[tuple[str, Any], ...]) -> HustParams:
+def _plant_params(rig: str, overrides: tuple[tuple[str, Any], ...]) -> Any:
     """The plant parameters of dotted ``overrides`` (cached: an automatic reset of the nominal plant costs a
     lookup, not a 10 ms YAML read; bounded, as a drawn scenario gives every seed its own parameters)."""
-    return load_hust_params(overrides=dict(overrides))
+    return BATCH_FORMS[rig].load(overrides=dict(overrides))
 
 
 @cache
@@ -106,12 +129,13 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
         self._clamped = np.zeros(self.num_envs, dtype=np.bool_)
         self._command = np.tile(self._safe, (self.num_envs, 1))
+        self._form = BATCH_FORMS[rig]
         base = [self._plant(0)] * self.num_envs
-        self.batch = HustBatch(base)
-        self.sensors = HustBatchSensors([p.sensors for p in base], [p.pneumatics.atmospheric_pressure for p in base])
+        self.batch = self._form.batch(base)
+        self.sensors = self._form.sensors([p.sensors for p in base], [p.pneumatics.atmospheric_pressure for p in base])
 
     # -- the plants -------------------------------------------------------------------------------
-    def _plant(self, seed: int) -> HustParams:
+    def _plant(self, seed: int) -> Any:
         """The parameters RigEnv._build gives its rig for ``seed``; ParameterError unless the timing is ideal."""
         p = self.params
         draw = draw_choice(self.rig_name, ScenarioChoice(p.scenario, seed, p.scenario_scale))
@@ -125,7 +149,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
             overrides.update({name: True for name in NOISE_OVERRIDES if name in sensors})
         overrides = {**draw.overrides, **overrides, **self._plant_overrides}
         overrides.pop(SENSOR_SEED, None)
-        params = _hust_params(tuple(sorted(overrides.items())))
+        params = _plant_params(self.rig_name, tuple(sorted(overrides.items())))
         seed_override = self._plant_overrides.get(SENSOR_SEED, seed)  # RigEnv: the plant overrides win
         return replace(params, sensors=replace(params.sensors, seed=int(seed_override)))
 
@@ -220,7 +244,10 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
 
     def _observe(self) -> tuple[np.ndarray, np.ndarray]:
         truth = self.batch.truth_array()
-        readings = self.sensors.sample(truth)
+        if self._form.timed_sensors:
+            readings = self.sensors.sample(truth, self._time_s())
+        else:
+            readings = self.sensors.sample(truth)
         return np.concatenate([readings, self._reference[self._k]], axis=1), truth.copy()
 
     def _reward(self, observation: np.ndarray) -> np.ndarray:
@@ -246,14 +273,18 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
 
     def _info(self, truth: np.ndarray, drawn: np.ndarray, reset: np.ndarray, diverged: np.ndarray) -> dict[str, Any]:
         """RigEnv's info as arrays over the sub-environments; ``seed`` (with its ``_seed`` mask) where one reset."""
-        t = np.rint(self._k * self.period * 1e9) / 1e9  # step_time_ns(k, period) / 1e9, as RigEnv's time_s
-        info: dict[str, Any] = {"t": t,
+        info: dict[str, Any] = {"t": self._time_s(),
                                 "k": self._k.copy(), "command": self._command.copy(),
-                                "truth": {name: truth[:, j] for j, name in enumerate(TRUTH_NAMES)},
+                                "truth": {name: truth[:, j] for j, name in enumerate(self._form.truth_names)},
                                 "diverged": diverged, "clamped": self._clamped.copy()}
         if reset.any():
             info["seed"], info["_seed"] = drawn, reset.copy()
         return info
+
+
+    def _time_s(self) -> np.ndarray:
+        """Each sub-environment's sample time: step_time_ns(k, period) / 1e9, as RigEnv's and Rig.sample's."""
+        return np.rint(self._k * self.period * 1e9) / 1e9
 
 
 def make_vector_env(num_envs: int, rig: str = "hust", **kwargs: Any) -> RigVectorEnv:
@@ -261,4 +292,4 @@ def make_vector_env(num_envs: int, rig: str = "hust", **kwargs: Any) -> RigVecto
     return RigVectorEnv(rig, num_envs, **kwargs)
 
 
-__all__ = ["BATCH_RIGS", "RigVectorEnv", "make_vector_env"]
+__all__ = ["BATCH_FORMS", "BATCH_RIGS", "BatchForm", "RigVectorEnv", "make_vector_env"]
