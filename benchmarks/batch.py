@@ -1,4 +1,4 @@
-"""Aggregate real-time factor of the hust and zju batch forms beside the single-plant loop, in one process, on one core.
+"""Aggregate real-time factor of the rigs' batch forms beside the single-plant loop, in one process, on one core.
 
 Loops, each over ``--seconds`` of rig time, alternated for ``--rounds`` rounds, best round kept:
 
@@ -17,8 +17,12 @@ With ``--rigs`` including zju: ``single`` and ``batch`` N for the zju plant (Zju
 ZjuBatch + ZjuBatchSensors; RK4, its only integrator; no vector environment yet), the law
 u = 5 + kp (r - y) on its mismatch draws, tracking the same sine about mid-stroke.
 
+With ``--rigs`` including two_link: TwoLinkModel + JointEncoders against TwoLinkBatch +
+TwoLinkBatchEncoders (mismatch draws, RK4 with one sub-step a 1 ms period), the law
+tau = g0 + kp (r - q) per joint about the starting point (a stiff spring; the benchmark's law).
+
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
-        [--rigs hust,zju]
+        [--rigs hust,zju,two_link]
 """
 
 from __future__ import annotations
@@ -38,9 +42,12 @@ from machine import machine_description, write_figures
 
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.models.two_link import TwoLinkModel, TwoLinkParams, load_two_link_params
+from plant_nodes.models.two_link_batch import TwoLinkBatch, TwoLinkBatchEncoders
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
 from plant_nodes.models.zju_batch import ZjuBatch, ZjuBatchSensors
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
+from plant_nodes.sensors.encoders import JointEncoders
 from plant_nodes.sensors.hust import HustSensors
 from plant_nodes.sensors.zju import make_sensors as make_zju_sensors
 from rig_experiments.gym_env import RigEnv
@@ -54,6 +61,7 @@ WARM_UP_PERIODS = 20
 SINE = (0.15, 0.1, 0.5)  # offset (m), amplitude (m), frequency (Hz): config/gym_env.yaml's hust reference
 ZJU_KP, ZJU_NULL = 50.0, 5.0  # V/m, V: 0.1 m of error moves the zju valve 5 V off its null (the benchmark's law)
 ZJU_SINE = (0.0, 0.1, 0.5)  # the same sine about the zju cylinder's mid-stroke (x = 0)
+ARM_KP, ARM_HOLD = 500.0, (60.0, 15.0)  # N m/rad and N m: the arm's spring law about its start, and a bias
 
 
 def plant_params(n: int, method: str) -> list[HustParams]:
@@ -138,6 +146,61 @@ def zju_batch_loop(params: list[ZjuParams], r: np.ndarray) -> float:
     return time.perf_counter() - start
 
 
+def arm_plant_params(n: int) -> list[TwoLinkParams]:
+    """n arms: arm i drawn by the two_link mismatch scenario under seed i."""
+    return [load_two_link_params(overrides=draw_choice("two_link", ScenarioChoice("mismatch", i, 1.0)).overrides)
+            for i in range(n)]
+
+
+def arm_single_loop(params: TwoLinkParams, n: int) -> float:
+    """Seconds for n periods of one arm and its encoders with the spring law."""
+    model, encoders = TwoLinkModel(params), JointEncoders(("q1", "q2"), params.encoders)
+    r1, r2 = params.initial.q
+    h = params.period
+    u = np.empty(2)
+    start = time.perf_counter()
+    for _ in range(n):
+        q = encoders.sample(model.state)
+        u[0], u[1] = ARM_HOLD[0] + ARM_KP * (r1 - q["q1"]), ARM_HOLD[1] + ARM_KP * (r2 - q["q2"])
+        model.step(u, h)
+    return time.perf_counter() - start
+
+
+def arm_batch_loop(params: list[TwoLinkParams], n: int) -> float:
+    """Seconds for n periods of the arm batch and its encoders with the spring law as array code."""
+    batch, encoders = TwoLinkBatch(params), TwoLinkBatchEncoders([p.encoders for p in params])
+    batch.reset()
+    r = np.array([p.initial.q for p in params])
+    h = params[0].period
+    start = time.perf_counter()
+    for _ in range(n):
+        q = encoders.sample(batch.state)
+        batch.step(ARM_HOLD + ARM_KP * (r - q), h)
+    if batch.diverged.size:
+        raise RuntimeError(f"arms {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
+    """The two_link single loop and batches, alternated round by round, best round kept."""
+    plants = arm_plant_params(max(sizes))
+    period = plants[0].period
+    n = round(seconds / period)
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: arm_single_loop(plants[0], m))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: arm_batch_loop(plants[:s], m))
+    for _size, run in cases.values():
+        run(WARM_UP_PERIODS)
+    best: dict[str, float] = {}
+    for _ in range(rounds):
+        for name, (_size, run) in cases.items():
+            best[name] = min(best.get(name, np.inf), run(n))
+    out: dict[str, object] = {"rig": "two_link", "method": "rk4", "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
 def env_loop(env: gymnasium.vector.VectorEnv, n: int) -> float:
     """Seconds for n steps of a vector environment with the law on its observations (sensors, then reference)."""
     observation, _info = env.reset(seed=0)
@@ -215,7 +278,7 @@ def main() -> int:
     parser.add_argument("--sizes", default="1,10,100,300", help="comma-separated batch sizes")
     parser.add_argument("--sync-size", type=int, default=10, help="SyncVectorEnv size for comparison (0: none)")
     parser.add_argument("--methods", default="rk4,dopri5", help="comma-separated integrator methods")
-    parser.add_argument("--rigs", default="hust,zju", help="comma-separated rigs, of hust and zju")
+    parser.add_argument("--rigs", default="hust,zju,two_link", help="comma-separated rigs, of hust, zju, two_link")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
     try:
@@ -225,21 +288,23 @@ def main() -> int:
     if any(s < 1 for s in sizes) or args.seconds <= 0.0 or args.rounds < 1 or args.sync_size < 0:
         parser.error("--sizes must be >= 1, --seconds > 0, --rounds >= 1, --sync-size >= 0")
     rigs = args.rigs.split(",")
-    if not set(rigs) <= {"hust", "zju"}:
-        parser.error(f"--rigs must name hust and/or zju, got {args.rigs!r}")
+    if not set(rigs) <= {"hust", "zju", "two_link"}:
+        parser.error(f"--rigs must name hust, zju or two_link, got {args.rigs!r}")
     machine = machine_description()
     results = []
     runs = [(lambda m=method: measure(m, args.seconds, args.rounds, sizes, args.sync_size))
             for method in args.methods.split(",")] if "hust" in rigs else []
     if "zju" in rigs:
         runs.append(lambda: measure_zju(args.seconds, args.rounds, sizes))
+    if "two_link" in rigs:
+        runs.append(lambda: measure_arm(args.seconds, args.rounds, sizes))
     for run in runs:
         result = run()
         results.append(result)
         label = f"{result.get('rig', 'hust')} {result['method']}"
         for name, row in result.items():
             if isinstance(row, dict):
-                print(f"{label:11s} {name:11s} {row['us_per_period']:9.1f} us/period  "
+                print(f"{label:15s} {name:11s} {row['us_per_period']:9.1f} us/period  "
                       f"{row['us_per_plant_step']:7.2f} us/plant-step  {row['aggregate_real_time_factor']:8.1f}x")
     write_figures({"benchmark": "batch", "machine": machine, "seconds": args.seconds, "rounds": args.rounds,
                    "target_aggregate_real_time_factor": TARGET_AGGREGATE, "load_average_end": list(os.getloadavg()),

@@ -24,17 +24,24 @@ ZJU_FAULT = {"sensors.position_fault_step": 0.002, "sensors.position_fault_start
              "sensors.position_fault_end": 0.03}
 
 
+ARM_TORQUES = (np.array([60.0, 15.0]), 50.0)  # two_link: about the torques holding the arm up, +/- 50 N m
+
+
 def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
     """Valve voltages (steps, envs, channels) moving the piston both ways, some beyond the command's range
-    (clamped by the guard)."""
+    (clamped by the guard); for the arm, torques swinging it within its joints' travel."""
     rng = np.random.default_rng(11)
+    shape = (n_steps, *env.action_space.shape)
+    if env.rig_name == "two_link":
+        hold, swing = ARM_TORQUES
+        return hold + rng.uniform(-swing, swing, shape)
     low, high = env.single_action_space.low, env.single_action_space.high
-    return rng.uniform(low - 0.5, high + 0.5, (n_steps, *env.action_space.shape))
+    return rng.uniform(low - 0.5, high + 0.5, shape)
 
 
 @pytest.mark.parametrize(("rig", "seed", "overrides", "plant"), [
     ("hust", 7, MISMATCH, {}), ("hust", [3, 1, 4, 1], NOMINAL, {}), ("zju", 7, MISMATCH, ZJU_FAULT),
-    ("zju", [3, 1, 4, 1], NOMINAL, {})])
+    ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {})])
 def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], overrides: dict[str, object],
                                               plant: dict[str, object]) -> None:
     vector = RigVectorEnv(rig, N_ENVS, overrides=overrides, plant_overrides=plant)
@@ -94,7 +101,7 @@ def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None
 @pytest.mark.parametrize(("build", "match"), [
     (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
     (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
-    (lambda: RigVectorEnv("two_link", 2), "rig 'two_link' has no batch form"),
+    (lambda: RigVectorEnv("sandia", 2), "rig 'sandia' has no batch form"),
     (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
 ])
 def test_bad_vector_environments_are_named(build: object, match: str) -> None:

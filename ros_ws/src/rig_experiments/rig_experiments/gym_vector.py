@@ -38,9 +38,10 @@ from gymnasium.vector.utils import batch_space
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
-from plant_nodes.models import hust_batch, zju_batch
+from plant_nodes.models import hust_batch, two_link_batch, zju_batch
 from plant_nodes.models.hust import load_hust_params
 from plant_nodes.models.hust_batch import check_batch_size
+from plant_nodes.models.two_link import load_two_link_params
 from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from rig_experiments.gym_env import (
@@ -58,19 +59,34 @@ PARAMS_CACHE_SIZE = 1024  # parameter sets kept for automatic resets
 
 @dataclass(frozen=True)
 class BatchForm:
-    """What a rig's vector environment is built of: its parameter loader, batch, sensor batch, truth names."""
+    """What a rig's vector environment is built of: its parameter loader, its batch, its sensor batch (made
+    from the plants' parameters, one plant's rebuilt at a reset) and the batch's truth names."""
 
     load: Callable[..., Any]
     batch: type
-    sensors: type
+    sensors: Callable[[list[Any]], Any]
+    reset_sensors: Callable[[Any, int, Any], None]
     truth_names: tuple[str, ...]
     timed_sensors: bool  # the sensors take each plant's sample time (a scripted fault), as Rig.sample gives it
 
 
+def _analog_form(load: Callable[..., Any], batch: type, sensors: type, truth_names: tuple[str, ...],
+                 timed: bool) -> BatchForm:
+    """A pneumatic rig's form: analog sensors made from each plant's ``sensors`` group and its patm."""
+    return BatchForm(load, batch,
+                     lambda ps: sensors([p.sensors for p in ps], [p.pneumatics.atmospheric_pressure for p in ps]),
+                     lambda bank, i, p: bank.reset_plant(i, p.sensors, p.pneumatics.atmospheric_pressure),
+                     truth_names, timed)
+
+
 BATCH_FORMS = {
-    "hust": BatchForm(load_hust_params, hust_batch.HustBatch, hust_batch.HustBatchSensors, hust_batch.TRUTH_NAMES,
-                      False),
-    "zju": BatchForm(load_zju_params, zju_batch.ZjuBatch, zju_batch.ZjuBatchSensors, zju_batch.TRUTH_NAMES, True),
+    "hust": _analog_form(load_hust_params, hust_batch.HustBatch, hust_batch.HustBatchSensors,
+                         hust_batch.TRUTH_NAMES, False),
+    "zju": _analog_form(load_zju_params, zju_batch.ZjuBatch, zju_batch.ZjuBatchSensors, zju_batch.TRUTH_NAMES,
+                        True),
+    "two_link": BatchForm(load_two_link_params, two_link_batch.TwoLinkBatch,
+                          lambda ps: two_link_batch.TwoLinkBatchEncoders([p.encoders for p in ps]),
+                          lambda bank, i, p: bank.reset_plant(i, p.encoders), two_link_batch.TRUTH_NAMES, False),
 }
 BATCH_RIGS = tuple(BATCH_FORMS)
 
@@ -132,7 +148,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         self._form = BATCH_FORMS[rig]
         base = [self._plant(0)] * self.num_envs
         self.batch = self._form.batch(base)
-        self.sensors = self._form.sensors([p.sensors for p in base], [p.pneumatics.atmospheric_pressure for p in base])
+        self.sensors = self._form.sensors(base)
 
     # -- the plants -------------------------------------------------------------------------------
     def _plant(self, seed: int) -> Any:
@@ -150,6 +166,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         overrides = {**draw.overrides, **overrides, **self._plant_overrides}
         overrides.pop(SENSOR_SEED, None)
         params = _plant_params(self.rig_name, tuple(sorted(overrides.items())))
+        if SENSOR_SEED not in sensors:
+            return params  # noise-free sensors (two_link's encoders): nothing to seed
         seed_override = self._plant_overrides.get(SENSOR_SEED, seed)  # RigEnv: the plant overrides win
         return replace(params, sensors=replace(params.sensors, seed=int(seed_override)))
 
@@ -167,8 +185,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
             self._rngs[i], _ = seeding.np_random()
         draw_seed = seed if seed is not None else int(self._rngs[i].integers(SEED_LIMIT))  # type: ignore[union-attr]
         params = self._plant(draw_seed)
-        self.batch.reset_plant(i, 0.0, params)
-        self.sensors.reset_plant(i, params.sensors, params.pneumatics.atmospheric_pressure)
+        self.batch.reset_plant(i, None, params)  # at rest where the model's reset puts it, as RigEnv's rig
+        self._form.reset_sensors(self.sensors, i, params)
         self._k[i] = 0
         self._command[i] = self._safe
         return draw_seed

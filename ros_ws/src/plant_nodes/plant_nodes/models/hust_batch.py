@@ -172,14 +172,18 @@ class HustBatch:
         for i in range(len(self)):
             self.reset_plant(i, float(starts[i]))
 
-    def reset_plant(self, i: int, x0: float = 0.0, params: HustParams | None = None) -> None:
-        """Plant ``i`` to rest at ``x0`` [m] (with new ``params`` if given), active again."""
+    def reset_plant(self, i: int, x0: float | None = None, params: HustParams | None = None) -> None:
+        """Plant ``i`` to rest at ``x0`` [m] (None: HustModel.reset's default; with new ``params`` if given),
+        active again."""
         if params is not None:
             if _same_plant(params, self._models[i].params):
                 self._models[i].params = params  # only the sensors differ: the plant's constants stand
             else:
                 self._adopt(i, self._checked_model(i, params))
-        self._models[i].reset(x0=x0)
+        if x0 is None:
+            self._models[i].reset()
+        else:
+            self._models[i].reset(x0=x0)
         self._active[i], self.status[i], self._t[i] = True, 0, 0.0
 
     def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:

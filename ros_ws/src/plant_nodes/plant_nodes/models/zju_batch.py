@@ -151,12 +151,16 @@ class ZjuBatch:
         for i in range(len(self)):
             self.reset_plant(i, float(starts[i]))
 
-    def reset_plant(self, i: int, x0: float = 0.0, params: ZjuParams | None = None) -> None:
-        """Plant ``i`` to rest at ``x0`` [m] (with new ``params`` if given), active again."""
+    def reset_plant(self, i: int, x0: float | None = None, params: ZjuParams | None = None) -> None:
+        """Plant ``i`` to rest at ``x0`` [m] (None: ZjuModel.reset's default; with new ``params`` if given),
+        active again."""
         if params is not None:
             self._adopt(i, self._checked_model(i, params))
             self._substeps = self.substeps(float(self._period))
-        self._models[i].reset(x0=x0)
+        if x0 is None:
+            self._models[i].reset()
+        else:
+            self._models[i].reset(x0=x0)
         self._applied[i] = self._models[i].params.valve.null_voltage
         self._active[i], self.status[i], self._t[i] = True, 0, 0.0
 

@@ -1,0 +1,227 @@
+"""A batch of two-link arms: N plants with their own parameters, stepped by one compiled call per period.
+
+Each plant is a :class:`~plant_nodes.models.two_link.TwoLinkModel` whose state [q1, q2, dq1, dq2] is a
+row of the batch's (N, 4) array and whose packed constants are a row of an (N, 17) array. A period is
+one call of :func:`_step_batch`, which clamps each plant's torques to its drives' limits and runs the
+single plant's own compiled RK4 (``two_link._advance``, from the plant's own time, which the
+disturbance of Table 5 depends on) plant by plant, so every plant computes exactly what
+:meth:`TwoLinkModel.step` computes, bit for bit (tests/plant_nodes/test_two_link_batch.py). A plant
+that diverges is put back to its state before the period, frozen and named by index in
+:attr:`TwoLinkBatch.diverged`; the others go on.
+
+:class:`TwoLinkBatchEncoders` is the batch of :class:`~plant_nodes.sensors.encoders.JointEncoders`
+(each plant's counts per revolution; noise-free, as the single encoders are).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from msgs_bridge.errors import ParameterError
+from plant_nodes.errors import CommandError, PlantDivergedError
+from plant_nodes.models import two_link
+from plant_nodes.models.hust_batch import check_batch_size
+from plant_nodes.models.two_link import TwoLinkModel, TwoLinkParams
+from plant_nodes.sensors.encoders import JointEncoderParams
+
+TRUTH_NAMES = ("q1", "q2", "dq1", "dq2", "disturbance1", "disturbance2")
+
+
+@njit(cache=True)
+def _step_batch(y: np.ndarray, before: np.ndarray, t: np.ndarray, u: np.ndarray, limits: np.ndarray, h: float,
+                n: np.ndarray, prm: np.ndarray, work: np.ndarray, run: np.ndarray, applied: np.ndarray,
+                ok: np.ndarray) -> None:
+    """One period of the plants with ``run`` set: the torques clamped as TwoLinkModel.clamp clamps them,
+    then the single plant's compiled RK4 from its own time; a plant that fails gets its state back."""
+    for i in range(y.shape[0]):
+        if not run[i]:
+            continue
+        tau1 = min(max(u[i, 0], -limits[i, 0]), limits[i, 0])
+        tau2 = min(max(u[i, 1], -limits[i, 1]), limits[i, 1])
+        before[i] = y[i]
+        ok[i] = two_link._advance(y[i], t[i], tau1, tau2, h / n[i], n[i], prm[i], work[i])
+        if ok[i]:
+            applied[i, 0], applied[i, 1] = tau1, tau2
+        else:
+            y[i] = before[i]
+
+
+@njit(cache=True)
+def _truth_batch(y: np.ndarray, t: np.ndarray, prm: np.ndarray, out: np.ndarray) -> None:
+    """Rows [q1, q2, dq1, dq2, disturbance1, disturbance2] at each plant's time, as TwoLinkModel.truth."""
+    for i in range(y.shape[0]):
+        out[i, :4] = y[i]
+        out[i, 4] = two_link._disturbance(t[i], prm[i], 0)
+        out[i, 5] = two_link._disturbance(t[i], prm[i], 1)
+
+
+class TwoLinkBatch:
+    """N two-link arms stepped together: ``step(u, h)`` with u of shape (N, 2) torques [N m], ``state``,
+    ``truth_array()``. ``params`` holds one :class:`TwoLinkParams` per plant; all share the period."""
+
+    def __init__(self, params: Sequence[TwoLinkParams]) -> None:
+        params = list(params)
+        n = check_batch_size(len(params), "TwoLinkBatch")
+        self._period = params[0].period if isinstance(params[0], TwoLinkParams) else None
+        models = [self._checked_model(i, p) for i, p in enumerate(params)]
+        self._y, self._before = np.zeros((n, 4)), np.zeros((n, 4))
+        self._prm = np.zeros((n, two_link._SIZE))
+        self._work = np.zeros((n, 5, 4))
+        self._limits = np.zeros((n, 2))
+        self._max_substep = np.zeros(n)
+        self._models: list[TwoLinkModel] = [None] * n  # type: ignore[list-item]
+        self._t = np.zeros(n)
+        for i, model in enumerate(models):
+            self._adopt(i, model)
+        self._substeps = self.substeps(float(self._period))  # the period's, computed once
+        self._active = np.ones(n, dtype=np.bool_)
+        self.failed = np.zeros(n, dtype=np.bool_)
+        self._ok = np.ones(n, dtype=np.bool_)
+        self._applied = np.zeros((n, 2))
+        self._truth = np.empty((n, len(TRUTH_NAMES)))
+
+    def _checked_model(self, i: int, p: TwoLinkParams) -> TwoLinkModel:
+        if not isinstance(p, TwoLinkParams):
+            raise ParameterError(f"TwoLinkBatch: plant {i}'s parameters must be TwoLinkParams, got "
+                                 f"{type(p).__name__}")
+        if p.period != self._period:
+            raise ParameterError(f"TwoLinkBatch: plant {i}'s period {p.period!r} s is not plant 0's "
+                                 f"{self._period!r} s (a batch steps all plants by one period)")
+        return TwoLinkModel(p)
+
+    def _adopt(self, i: int, model: TwoLinkModel) -> None:
+        """Make ``model``'s state and constants rows of the batch (its reset and state then use the batch's)."""
+        self._y[i], self._prm[i] = model._y, model._prm
+        model._y, model._prm, model._work = self._y[i], self._prm[i], self._work[i]
+        self._limits[i] = model._tau_max
+        self._max_substep[i] = model.params.integrator.max_substep
+        self._t[i] = 0.0
+        self._models[i] = model
+
+    def __len__(self) -> int:
+        return len(self._models)
+
+    @property
+    def models(self) -> tuple[TwoLinkModel, ...]:
+        """The plants, each a TwoLinkModel reading and writing its row of the batch (reset, state)."""
+        return tuple(self._models)
+
+    @property
+    def params(self) -> tuple[TwoLinkParams, ...]:
+        return tuple(m.params for m in self._models)
+
+    @property
+    def period(self) -> float:
+        return float(self._period)  # type: ignore[arg-type]
+
+    @property
+    def t(self) -> np.ndarray:
+        """Simulated time of each plant since its reset [s] (the disturbance's time)."""
+        return self._t.copy()
+
+    @property
+    def diverged(self) -> np.ndarray:
+        """Indices of the plants frozen by a failed period (their state before it kept)."""
+        return np.flatnonzero(~self._active)
+
+    def substeps(self, h: float) -> np.ndarray:
+        """Each plant's RK4 sub-steps for a step of ``h`` [s], as TwoLinkModel.step counts them."""
+        return np.maximum(1, np.ceil(h / self._max_substep - 1e-9)).astype(np.int64)
+
+    def reset(self, x0: Any = None) -> None:
+        """Every plant at rest at its ``initial.q`` (``x0`` None) or at ``x0``: one (q1, q2) or 4-state for all."""
+        for i in range(len(self)):
+            self.reset_plant(i, x0)
+
+    def reset_plant(self, i: int, x0: Any = None, params: TwoLinkParams | None = None) -> None:
+        """Plant ``i`` at rest at ``x0`` (None: its ``initial.q``; with new ``params`` if given), active again."""
+        if params is not None:
+            self._adopt(i, self._checked_model(i, params))
+            self._substeps = self.substeps(float(self._period))
+        self._models[i].reset(x0)
+        self._active[i], self._ok[i], self._t[i] = True, True, 0.0
+        self._applied[i] = 0.0
+
+    def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
+        """Advance every active plant (of ``mask``, if given) by ``h`` [s] with the torques ``u`` [N m] held.
+
+        ``u`` has shape (N, 2); the rows of plants not stepped are not read. Returns the applied
+        (clamped) torques (N, 2). A plant that fails is frozen and listed in :attr:`diverged`
+        (:meth:`check` raises for it); CommandError for a command of the wrong shape or a non-finite
+        one (naming the plants), or a bad ``h``.
+        """
+        u = np.ascontiguousarray(u, dtype=float)
+        if u.shape != (len(self), 2):
+            raise CommandError(f"batch torque command must have shape ({len(self)}, 2) (tau1, tau2 per plant), "
+                               f"got shape {u.shape}")
+        run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
+        if not np.isfinite(u).all() and not np.isfinite(u[run]).all():
+            bad = np.flatnonzero(run & ~np.isfinite(u).all(axis=1))
+            raise CommandError(f"batch torque command not finite for plants {bad.tolist()}")
+        if not (h > 0.0 and math.isfinite(h)):
+            raise CommandError(f"step h = {h!r} s must be positive and finite")
+        n = self._substeps if h == self._period else self.substeps(h)
+        _step_batch(self._y, self._before, self._t, u, self._limits, h, n, self._prm, self._work, run,
+                    self._applied, self._ok)
+        failed = run & ~self._ok
+        self.failed = failed  # the plants that failed in this period (frozen from now on)
+        self._active[failed] = False
+        self._t[run & ~failed] += h
+        return self._applied.copy()
+
+    def check(self) -> None:
+        """PlantDivergedError naming the frozen plants, if any."""
+        bad = self.diverged
+        if bad.size:
+            raise PlantDivergedError(f"two_link batch: plants {bad.tolist()} diverged; each is frozen at its "
+                                     "state before the failed period")
+
+    @property
+    def state(self) -> np.ndarray:
+        """States [q1, q2 (rad), dq1, dq2 (rad/s)] of the plants, shape (N, 4) (a copy)."""
+        return self._y.copy()
+
+    def truth_array(self) -> np.ndarray:
+        """Rows [q1, q2, dq1, dq2, disturbance1, disturbance2] (:data:`TRUTH_NAMES`; not the energy, which
+        :meth:`TwoLinkModel.truth` also gives); a view, rewritten per call."""
+        _truth_batch(self._y, self._t, self._prm, self._truth)
+        return self._truth
+
+
+class TwoLinkBatchEncoders:
+    """The joint encoders of N arms: ``sample(truth)`` with rows [q1, q2, ...] gives the (N, 2) readings,
+    each plant's as :class:`~plant_nodes.sensors.encoders.JointEncoders` quantises them (half-even rounding
+    to the nearest count; an ideal encoder returns the angle)."""
+
+    NAMES = ("q1", "q2")
+
+    def __init__(self, params: Sequence[JointEncoderParams]) -> None:
+        params = list(params)
+        n = check_batch_size(len(params), "TwoLinkBatchEncoders")
+        self._step = np.zeros(n)
+        for i, p in enumerate(params):
+            self.reset_plant(i, p)
+
+    def __len__(self) -> int:
+        return len(self._step)
+
+    def reset_plant(self, i: int, params: JointEncoderParams) -> None:
+        """Plant ``i``'s encoders from ``params``."""
+        if not isinstance(params, JointEncoderParams):
+            raise ParameterError(f"TwoLinkBatchEncoders: plant {i}'s encoders must be JointEncoderParams, got "
+                                 f"{type(params).__name__}")
+        self._step[i] = params.step
+
+    def sample(self, truth: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
+        """Readings [q1, q2] (rad) of truth rows; ``t`` is accepted for the sensor protocol."""
+        angles = np.array(truth[:, :2], dtype=float)
+        quantised = self._step != 0.0
+        if quantised.any():
+            step = self._step[quantised, None]
+            angles[quantised] = np.rint(angles[quantised] / step) * step
+        return angles
