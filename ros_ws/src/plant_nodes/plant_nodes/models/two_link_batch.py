@@ -35,20 +35,33 @@ TRUTH_NAMES = ("q1", "q2", "dq1", "dq2", "disturbance1", "disturbance2")
 @njit(cache=True)
 def _step_batch(y: np.ndarray, before: np.ndarray, t: np.ndarray, u: np.ndarray, limits: np.ndarray, h: float,
                 n: np.ndarray, prm: np.ndarray, work: np.ndarray, run: np.ndarray, applied: np.ndarray,
-                ok: np.ndarray) -> None:
+                active: np.ndarray, failed: np.ndarray) -> None:
     """One period of the plants with ``run`` set: the torques clamped as TwoLinkModel.clamp clamps them,
-    then the single plant's compiled RK4 from its own time; a plant that fails gets its state back."""
+    then the single plant's compiled RK4 from its own time (then ``t`` += h). A plant that fails gets its
+    state back and is marked ``failed`` and no longer ``active``. The bookkeeping is here, not in numpy
+    calls around the call: for an arm, whose period is a few hundred ns of arithmetic, they cost more."""
     for i in range(y.shape[0]):
+        failed[i] = False
         if not run[i]:
             continue
         tau1 = min(max(u[i, 0], -limits[i, 0]), limits[i, 0])
         tau2 = min(max(u[i, 1], -limits[i, 1]), limits[i, 1])
         before[i] = y[i]
-        ok[i] = two_link._advance(y[i], t[i], tau1, tau2, h / n[i], n[i], prm[i], work[i])
-        if ok[i]:
+        if two_link._advance(y[i], t[i], tau1, tau2, h / n[i], n[i], prm[i], work[i]):
             applied[i, 0], applied[i, 1] = tau1, tau2
+            t[i] += h
         else:
             y[i] = before[i]
+            failed[i], active[i] = True, False
+
+
+@njit(cache=True)
+def _quantise_batch(values: np.ndarray, step: np.ndarray, out: np.ndarray) -> None:
+    """The first two columns of ``values`` to each plant's encoder ``step`` (0: ideal), as JointEncoders:
+    half-even rounding to the nearest count (C's rint, as Python's round)."""
+    for i in range(values.shape[0]):
+        for j in range(2):
+            out[i, j] = values[i, j] if step[i] == 0.0 else np.rint(values[i, j] / step[i]) * step[i]
 
 
 @njit(cache=True)
@@ -81,7 +94,6 @@ class TwoLinkBatch:
         self._substeps = self.substeps(float(self._period))  # the period's, computed once
         self._active = np.ones(n, dtype=np.bool_)
         self.failed = np.zeros(n, dtype=np.bool_)
-        self._ok = np.ones(n, dtype=np.bool_)
         self._applied = np.zeros((n, 2))
         self._truth = np.empty((n, len(TRUTH_NAMES)))
 
@@ -144,7 +156,7 @@ class TwoLinkBatch:
             self._adopt(i, self._checked_model(i, params))
             self._substeps = self.substeps(float(self._period))
         self._models[i].reset(x0)
-        self._active[i], self._ok[i], self._t[i] = True, True, 0.0
+        self._active[i], self.failed[i], self._t[i] = True, False, 0.0
         self._applied[i] = 0.0
 
     def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
@@ -166,12 +178,9 @@ class TwoLinkBatch:
         if not (h > 0.0 and math.isfinite(h)):
             raise CommandError(f"step h = {h!r} s must be positive and finite")
         n = self._substeps if h == self._period else self.substeps(h)
-        _step_batch(self._y, self._before, self._t, u, self._limits, h, n, self._prm, self._work, run,
-                    self._applied, self._ok)
-        failed = run & ~self._ok
-        self.failed = failed  # the plants that failed in this period (frozen from now on)
-        self._active[failed] = False
-        self._t[run & ~failed] += h
+        # the plants that fail in this period (frozen from now on) are marked in self.failed
+        _step_batch(self._y, self._before, self._t, u, self._limits, h, n, self._prm, self._work, run.copy(),
+                    self._applied, self._active, self.failed)
         return self._applied.copy()
 
     def check(self) -> None:
@@ -219,9 +228,6 @@ class TwoLinkBatchEncoders:
 
     def sample(self, truth: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
         """Readings [q1, q2] (rad) of truth rows; ``t`` is accepted for the sensor protocol."""
-        angles = np.array(truth[:, :2], dtype=float)
-        quantised = self._step != 0.0
-        if quantised.any():
-            step = self._step[quantised, None]
-            angles[quantised] = np.rint(angles[quantised] / step) * step
-        return angles
+        out = np.empty((len(self._step), 2))
+        _quantise_batch(np.asarray(truth, dtype=float), self._step, out)
+        return out
