@@ -13,24 +13,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 from msgs_bridge.errors import ParameterError
 from plant_nodes.scenarios import draw_scenario
+from rig_experiments.robustness_cli import positive_int, scales
 from rig_experiments.studies.meng2014_robustness import SHORT, StudyConfig, run_study, write
-
-
-def scales(text: str) -> tuple[float, ...]:
-    try:
-        values = tuple(float(v) for v in text.split(",") if v.strip())
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--scales expects comma-separated numbers, got {text!r}") from None
-    if not values or any(not math.isfinite(v) or v < 0 for v in values):
-        raise argparse.ArgumentTypeError(f"--scales expects finite numbers >= 0, got {text!r}")
-    return values
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -38,15 +28,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--short", action="store_true", help="a small grid for the tests")
     parser.add_argument("--scales", type=scales, default=None, help="mismatch scales, comma-separated")
-    parser.add_argument("--seeds", type=int, default=None, help="draws per scale (scale 0 runs once)")
+    parser.add_argument("--seeds", type=positive_int, default=None, help="draws per scale (scale 0 runs once)")
     parser.add_argument("--scenario", default="mismatch", choices=("mismatch", "rig"), help="the drawn plant")
     args = parser.parse_args(argv)
     config = SHORT if args.short else StudyConfig()
     config = dataclasses.replace(config, scenario=args.scenario,
-                                 **({"scales": args.scales} if args.scales else {}),
+                                 **({"scales": tuple(args.scales)} if args.scales else {}),
                                  **({"seeds": args.seeds} if args.seeds is not None else {}))
-    if config.seeds < 1:
-        parser.error(f"--seeds must be at least 1, got {config.seeds}")
     if args.out.exists() and not args.out.is_dir():
         parser.error(f"--out {args.out} exists and is not a directory")
     try:

@@ -72,8 +72,8 @@ def test_the_script_writes_the_study(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("options", "expected"), [
     (["--scales", "0,-1"], "finite numbers >= 0"),
-    (["--scales", "a,b"], "comma-separated numbers"),
-    (["--seeds", "0"], "--seeds must be at least 1"),
+    (["--scales", "a,b"], "not a comma-separated list of numbers"),
+    (["--seeds", "0"], "0 must be >= 1"),
     (["--scenario", "nominal"], "invalid choice"),
 ])
 def test_bad_options_are_refused(tmp_path: Path, options: list[str], expected: str) -> None:

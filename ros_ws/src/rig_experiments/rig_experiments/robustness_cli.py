@@ -7,6 +7,7 @@ error (exit 2) before any run, and ``--out`` is only created once the study has 
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
@@ -27,13 +28,16 @@ def positive_int(text: str) -> int:
 
 
 def scales(text: str) -> list[float]:
-    """Comma-separated mismatch scales (each > 0 is checked by the study's parameters)."""
+    """Comma-separated mismatch scales, each finite and >= 0 (0: the nominal plant; a study's parameters
+    may ask more, e.g. > 0)."""
     try:
-        values = [float(v) for v in text.split(",") if v]
+        values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(f"'{text}' is not a comma-separated list of numbers") from None
     if not values:
         raise argparse.ArgumentTypeError("no scale given")
+    if any(not math.isfinite(v) or v < 0.0 for v in values):
+        raise argparse.ArgumentTypeError(f"--scales expects finite numbers >= 0, got {text!r}")
     return values
 
 
