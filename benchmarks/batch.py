@@ -189,12 +189,7 @@ def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: arm_single_loop(plants[0], m))}
     for size in sizes:
         cases[f"batch_{size}"] = (size, lambda m, s=size: arm_batch_loop(plants[:s], m))
-    for _size, run in cases.values():
-        run(WARM_UP_PERIODS)
-    best: dict[str, float] = {}
-    for _ in range(rounds):
-        for name, (_size, run) in cases.items():
-            best[name] = min(best.get(name, np.inf), run(n))
+    best = best_rounds(cases, rounds, n)
     out: dict[str, object] = {"rig": "two_link", "method": "rk4", "periods": n, "period_s": period}
     for name, (size, _run) in cases.items():
         out[name] = figures(best[name], size, n, period)
@@ -237,16 +232,22 @@ def measure(method: str, seconds: float, rounds: int, sizes: list[int], sync_siz
         sync = gymnasium.vector.SyncVectorEnv([lambda: RigEnv("hust", overrides=episode, plant_overrides=plant)
                                                for _ in range(sync_size)])
         cases[f"sync_{sync_size}"] = (sync_size, lambda m: env_loop(sync, m))
+    best = best_rounds(cases, rounds, n)
+    out: dict[str, object] = {"method": method, "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
+def best_rounds(cases: dict[str, tuple[int, Callable[[int], float]]], rounds: int, n: int) -> dict[str, float]:
+    """Each case warmed up, then run for ``n`` periods in ``rounds`` alternated rounds; its best seconds."""
     for _size, run in cases.values():
         run(WARM_UP_PERIODS)  # numba's compiled code loaded, caches and branch predictors warm
     best: dict[str, float] = {}
     for _ in range(rounds):
         for name, (_size, run) in cases.items():
             best[name] = min(best.get(name, np.inf), run(n))
-    out: dict[str, object] = {"method": method, "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return best
 
 
 def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
@@ -259,12 +260,7 @@ def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
         "single": (1, lambda m: zju_single_loop(plants[0], r[:m + 1]))}
     for size in sizes:
         cases[f"batch_{size}"] = (size, lambda m, s=size: zju_batch_loop(plants[:s], r[:m + 1]))
-    for _size, run in cases.values():
-        run(WARM_UP_PERIODS)
-    best: dict[str, float] = {}
-    for _ in range(rounds):
-        for name, (_size, run) in cases.items():
-            best[name] = min(best.get(name, np.inf), run(n))
+    best = best_rounds(cases, rounds, n)
     out: dict[str, object] = {"rig": "zju", "method": "rk4", "periods": n, "period_s": period}
     for name, (size, _run) in cases.items():
         out[name] = figures(best[name], size, n, period)

@@ -39,8 +39,8 @@ from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
 from plant_nodes.models import hust_batch, two_link_batch, zju_batch
+from plant_nodes.models.batch import check_batch_size
 from plant_nodes.models.hust import load_hust_params
-from plant_nodes.models.hust_batch import check_batch_size
 from plant_nodes.models.two_link import load_two_link_params
 from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice

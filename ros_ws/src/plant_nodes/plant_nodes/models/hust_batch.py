@@ -24,28 +24,20 @@ bit for bit.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 from numba import njit
 
 from msgs_bridge.errors import ParameterError
-from plant_nodes.errors import CommandError, PlantDivergedError
 from plant_nodes.models import hust, lugre
+from plant_nodes.models.batch import PlantBatch, check_batch_size
 from plant_nodes.models.hust import HustModel, HustParams
 from plant_nodes.sensors.analog import AnalogSensors
 from plant_nodes.sensors.analog_batch import AnalogBatch, check_seed
 from plant_nodes.sensors.hust import HustSensorParams
 
 TRUTH_NAMES = ("position", "velocity", "p1", "p2", "friction", "bristle")
-
-
-def check_batch_size(n: int, what: str) -> int:
-    """``n`` as a batch size: an integer of at least 1; ParameterError naming ``what`` otherwise."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ParameterError(f"{what}: the batch size must be an integer of at least 1 plant, got {n!r}")
-    return int(n)
 
 
 @njit(cache=True)
@@ -86,41 +78,32 @@ def _same_plant(a: HustParams, b: HustParams) -> bool:
     return all(getattr(a, name) == getattr(b, name) for name in _PLANT_GROUPS)
 
 
-class HustBatch:
+class HustBatch(PlantBatch):
     """N hust plants stepped together: ``step(u, h)`` with u of shape (N, 2), ``state``, ``truth()``.
 
     ``params`` holds one :class:`HustParams` per plant; all share the period and have no valve dead time.
     """
 
+    rig, params_type, model_type, command_doc = "hust", HustParams, HustModel, "u1, u2"
+
     def __init__(self, params: Sequence[HustParams]) -> None:
-        params = list(params)
-        check_batch_size(len(params), "HustBatch")
-        self._period = params[0].period
-        models = [self._checked_model(i, p) for i, p in enumerate(params)]
-        width = max(m._const.size for m in models)
-        self._const = np.zeros((len(models), width))
-        self._st = np.zeros((len(models), hust._ST_SIZE))
-        self._n_rk4 = np.zeros(len(models), dtype=np.int64)
-        self._models: list[HustModel] = [None] * len(models)  # type: ignore[list-item]
-        for i, model in enumerate(models):
-            self._adopt(i, model)
-        self._active = np.ones(len(models), dtype=np.bool_)
-        self.status = np.zeros(len(models), dtype=np.int64)  # the last period's status per plant (0: ok)
-        self.failed = np.zeros(len(models), dtype=np.bool_)
-        self._t = np.zeros(len(models))
-        self._n_buffer = np.empty(len(models), dtype=np.int64)
-        self._truth = np.empty((len(models), len(TRUTH_NAMES)))
+        super().__init__(params)
+        n = len(self)
+        width = max(m._const.size for m in self._first_models)
+        self._const = np.zeros((n, width))
+        self._st = np.zeros((n, hust._ST_SIZE))
+        self._n_rk4 = np.zeros(n, dtype=np.int64)
+        self._adopt_all()
+        self.status = np.zeros(n, dtype=np.int64)  # the last period's status per plant (0: ok)
+        self._n_buffer = np.empty(n, dtype=np.int64)
+        self._truth = np.empty((n, len(TRUTH_NAMES)))
 
     def _checked_model(self, i: int, p: HustParams) -> HustModel:
-        if not isinstance(p, HustParams):
-            raise ParameterError(f"HustBatch: plant {i}'s parameters must be HustParams, got {type(p).__name__}")
-        if p.period != self._period:
-            raise ParameterError(f"HustBatch: plant {i}'s period {p.period!r} s is not plant 0's {self._period!r} s "
-                                 "(a batch steps all plants by one period)")
+        model = super()._checked_model(i, p)
         if p.valves.dead_time > 0.0:
             raise ParameterError(f"HustBatch: plant {i} has a valve dead time ({p.valves.dead_time!r} s); the "
                                  "batch runs plants without one (use HustModel)")
-        return HustModel(p)
+        return model
 
     def _adopt(self, i: int, model: HustModel) -> None:
         """Make ``model``'s state and constants rows of the batch (its views then read and write the batch)."""
@@ -135,42 +118,9 @@ class HustBatch:
         self._n_rk4[i] = model._n_rk4
         self._models[i] = model
 
-    # -- the batch --------------------------------------------------------------------------------
-    def __len__(self) -> int:
-        return len(self._models)
-
-    @property
-    def models(self) -> tuple[HustModel, ...]:
-        """The plants, each a HustModel reading and writing its row of the batch (reset, state, truth)."""
-        return tuple(self._models)
-
-    @property
-    def params(self) -> tuple[HustParams, ...]:
-        return tuple(m.params for m in self._models)
-
-    @property
-    def period(self) -> float:
-        return self._period
-
-    @property
-    def t(self) -> np.ndarray:
-        """Simulated time of each plant since its reset [s]."""
-        return self._t.copy()
-
-    @property
-    def diverged(self) -> np.ndarray:
-        """Indices of the plants frozen by a failed period (their last good state kept)."""
-        return np.flatnonzero(~self._active)
-
     def reset(self, x0: float | Sequence[float] = 0.0) -> None:
         """Every plant to rest at ``x0`` [m] (one value, or one per plant) at patm, and active again."""
-        starts = np.asarray(x0, dtype=float)
-        if starts.shape not in ((), (len(self),)):
-            raise ParameterError(f"HustBatch.reset: x0 must be one position or one per plant ({len(self)}), got "
-                                 f"shape {starts.shape}")
-        starts = np.broadcast_to(starts, (len(self),))
-        for i in range(len(self)):
-            self.reset_plant(i, float(starts[i]))
+        self._reset_positions(x0)
 
     def reset_plant(self, i: int, x0: float | None = None, params: HustParams | None = None) -> None:
         """Plant ``i`` to rest at ``x0`` [m] (None: HustModel.reset's default; with new ``params`` if given),
@@ -180,11 +130,8 @@ class HustBatch:
                 self._models[i].params = params  # only the sensors differ: the plant's constants stand
             else:
                 self._adopt(i, self._checked_model(i, params))
-        if x0 is None:
-            self._models[i].reset()
-        else:
-            self._models[i].reset(x0=x0)
-        self._active[i], self.status[i], self._t[i] = True, 0, 0.0
+        self._reset_model(i, x0)
+        self.status[i] = 0
 
     def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
         """Advance every active plant (of ``mask``, if given) by ``h`` [s] with valve voltages ``u`` [V] held.
@@ -194,34 +141,18 @@ class HustBatch:
         :attr:`diverged` (:meth:`check` raises for it); CommandError for a command of the wrong
         shape or a non-finite one (naming the plants), or a bad ``h``.
         """
-        u = np.ascontiguousarray(u, dtype=float)
-        if u.shape != (len(self), 2):
-            raise CommandError(f"batch valve command must have shape ({len(self)}, 2) (u1, u2 per plant), "
-                               f"got shape {u.shape}")
-        run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
-        if not np.isfinite(u).all() and not np.isfinite(u[run]).all():
-            bad = np.flatnonzero(run & ~np.isfinite(u).all(axis=1))
-            raise CommandError(f"batch valve command not finite for plants {bad.tolist()}")
-        if not (h > 0.0 and math.isfinite(h)):
-            raise CommandError(f"step h = {h!r} s must be positive and finite")
+        u, run = self._checked_step(u, h, mask, 2)
         n = self._n_rk4
         if h != self._period:
             n = self._n_buffer
             for i, m in enumerate(self._models):
                 n[i] = 0 if m._adaptive else m._substeps(h)
         _step_batch(self._st, u, h, n, self._const, run, self.status)
-        failed = run & (self.status != 0)
-        self.failed = failed  # the plants that failed in this period (frozen from now on)
-        self._active[failed] = False
-        self._t[run & ~failed] += h
+        self._freeze(run, run & (self.status != 0), h)
         return self._st[:, hust._ST_APPLIED:hust._ST_WORK].copy()
 
-    def check(self) -> None:
-        """PlantDivergedError naming the frozen plants, if any."""
-        bad = self.diverged
-        if bad.size:
-            raise PlantDivergedError(f"hust batch: plants {bad.tolist()} diverged (status "
-                                     f"{self.status[bad].tolist()}); each is frozen at its last good state")
+    def _failure_detail(self, bad: np.ndarray) -> str:
+        return f" (status {self.status[bad].tolist()})"
 
     @property
     def state(self) -> np.ndarray:

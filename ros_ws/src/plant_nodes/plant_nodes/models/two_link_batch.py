@@ -15,7 +15,6 @@ that diverges is put back to its state before the period, frozen and named by in
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -23,9 +22,8 @@ import numpy as np
 from numba import njit
 
 from msgs_bridge.errors import ParameterError
-from plant_nodes.errors import CommandError, PlantDivergedError
 from plant_nodes.models import two_link
-from plant_nodes.models.hust_batch import check_batch_size
+from plant_nodes.models.batch import PlantBatch, check_batch_size
 from plant_nodes.models.two_link import TwoLinkModel, TwoLinkParams
 from plant_nodes.sensors.encoders import JointEncoderParams
 
@@ -73,38 +71,24 @@ def _truth_batch(y: np.ndarray, t: np.ndarray, prm: np.ndarray, out: np.ndarray)
         out[i, 5] = two_link._disturbance(t[i], prm[i], 1)
 
 
-class TwoLinkBatch:
+class TwoLinkBatch(PlantBatch):
     """N two-link arms stepped together: ``step(u, h)`` with u of shape (N, 2) torques [N m], ``state``,
     ``truth_array()``. ``params`` holds one :class:`TwoLinkParams` per plant; all share the period."""
 
+    rig, params_type, model_type, command_doc = "two_link", TwoLinkParams, TwoLinkModel, "tau1, tau2"
+
     def __init__(self, params: Sequence[TwoLinkParams]) -> None:
-        params = list(params)
-        n = check_batch_size(len(params), "TwoLinkBatch")
-        self._period = params[0].period if isinstance(params[0], TwoLinkParams) else None
-        models = [self._checked_model(i, p) for i, p in enumerate(params)]
+        super().__init__(params)
+        n = len(self)
         self._y, self._before = np.zeros((n, 4)), np.zeros((n, 4))
         self._prm = np.zeros((n, two_link._SIZE))
         self._work = np.zeros((n, 5, 4))
         self._limits = np.zeros((n, 2))
         self._max_substep = np.zeros(n)
-        self._models: list[TwoLinkModel] = [None] * n  # type: ignore[list-item]
-        self._t = np.zeros(n)
-        for i, model in enumerate(models):
-            self._adopt(i, model)
-        self._substeps = self.substeps(float(self._period))  # the period's, computed once
-        self._active = np.ones(n, dtype=np.bool_)
-        self.failed = np.zeros(n, dtype=np.bool_)
+        self._adopt_all()
+        self._substeps = self.substeps(self.period)  # the period's, computed once
         self._applied = np.zeros((n, 2))
         self._truth = np.empty((n, len(TRUTH_NAMES)))
-
-    def _checked_model(self, i: int, p: TwoLinkParams) -> TwoLinkModel:
-        if not isinstance(p, TwoLinkParams):
-            raise ParameterError(f"TwoLinkBatch: plant {i}'s parameters must be TwoLinkParams, got "
-                                 f"{type(p).__name__}")
-        if p.period != self._period:
-            raise ParameterError(f"TwoLinkBatch: plant {i}'s period {p.period!r} s is not plant 0's "
-                                 f"{self._period!r} s (a batch steps all plants by one period)")
-        return TwoLinkModel(p)
 
     def _adopt(self, i: int, model: TwoLinkModel) -> None:
         """Make ``model``'s state and constants rows of the batch (its reset and state then use the batch's)."""
@@ -112,34 +96,7 @@ class TwoLinkBatch:
         model._y, model._prm, model._work = self._y[i], self._prm[i], self._work[i]
         self._limits[i] = model._tau_max
         self._max_substep[i] = model.params.integrator.max_substep
-        self._t[i] = 0.0
         self._models[i] = model
-
-    def __len__(self) -> int:
-        return len(self._models)
-
-    @property
-    def models(self) -> tuple[TwoLinkModel, ...]:
-        """The plants, each a TwoLinkModel reading and writing its row of the batch (reset, state)."""
-        return tuple(self._models)
-
-    @property
-    def params(self) -> tuple[TwoLinkParams, ...]:
-        return tuple(m.params for m in self._models)
-
-    @property
-    def period(self) -> float:
-        return float(self._period)  # type: ignore[arg-type]
-
-    @property
-    def t(self) -> np.ndarray:
-        """Simulated time of each plant since its reset [s] (the disturbance's time)."""
-        return self._t.copy()
-
-    @property
-    def diverged(self) -> np.ndarray:
-        """Indices of the plants frozen by a failed period (their state before it kept)."""
-        return np.flatnonzero(~self._active)
 
     def substeps(self, h: float) -> np.ndarray:
         """Each plant's RK4 sub-steps for a step of ``h`` [s], as TwoLinkModel.step counts them."""
@@ -154,9 +111,8 @@ class TwoLinkBatch:
         """Plant ``i`` at rest at ``x0`` (None: its ``initial.q``; with new ``params`` if given), active again."""
         if params is not None:
             self._adopt(i, self._checked_model(i, params))
-            self._substeps = self.substeps(float(self._period))
-        self._models[i].reset(x0)
-        self._active[i], self.failed[i], self._t[i] = True, False, 0.0
+            self._substeps = self.substeps(self.period)
+        self._reset_model(i, x0)
         self._applied[i] = 0.0
 
     def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
@@ -167,28 +123,12 @@ class TwoLinkBatch:
         (:meth:`check` raises for it); CommandError for a command of the wrong shape or a non-finite
         one (naming the plants), or a bad ``h``.
         """
-        u = np.ascontiguousarray(u, dtype=float)
-        if u.shape != (len(self), 2):
-            raise CommandError(f"batch torque command must have shape ({len(self)}, 2) (tau1, tau2 per plant), "
-                               f"got shape {u.shape}")
-        run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
-        if not np.isfinite(u).all() and not np.isfinite(u[run]).all():
-            bad = np.flatnonzero(run & ~np.isfinite(u).all(axis=1))
-            raise CommandError(f"batch torque command not finite for plants {bad.tolist()}")
-        if not (h > 0.0 and math.isfinite(h)):
-            raise CommandError(f"step h = {h!r} s must be positive and finite")
+        u, run = self._checked_step(u, h, mask, 2)
         n = self._substeps if h == self._period else self.substeps(h)
         # the plants that fail in this period (frozen from now on) are marked in self.failed
         _step_batch(self._y, self._before, self._t, u, self._limits, h, n, self._prm, self._work, run.copy(),
                     self._applied, self._active, self.failed)
         return self._applied.copy()
-
-    def check(self) -> None:
-        """PlantDivergedError naming the frozen plants, if any."""
-        bad = self.diverged
-        if bad.size:
-            raise PlantDivergedError(f"two_link batch: plants {bad.tolist()} diverged; each is frozen at its "
-                                     "state before the failed period")
 
     @property
     def state(self) -> np.ndarray:

@@ -16,16 +16,14 @@ velocity and the three pressures, each plant's scripted position fault included)
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 from numba import njit
 
 from msgs_bridge.errors import ParameterError
-from plant_nodes.errors import CommandError, PlantDivergedError
 from plant_nodes.models import lugre, zju
-from plant_nodes.models.hust_batch import check_batch_size
+from plant_nodes.models.batch import PlantBatch, check_batch_size
 from plant_nodes.models.zju import ZjuModel, ZjuParams
 from plant_nodes.sensors.analog import AnalogSensors
 from plant_nodes.sensors.analog_batch import AnalogBatch, check_seed
@@ -68,42 +66,29 @@ def _truth_batch(y: np.ndarray, prm: np.ndarray, lg: np.ndarray, out: np.ndarray
         out[i, 5], out[i, 6] = lugre.friction_force(v, z, zdot, lg[i]), z
 
 
-class ZjuBatch:
+class ZjuBatch(PlantBatch):
     """N zju plants stepped together: ``step(u, h)`` with u of shape (N, 1), ``state``, ``truth_array()``.
 
     ``params`` holds one :class:`ZjuParams` per plant; all share the period.
     """
 
+    rig, params_type, model_type, command_doc = "zju", ZjuParams, ZjuModel, "u"
+
     def __init__(self, params: Sequence[ZjuParams]) -> None:
-        params = list(params)
-        n = check_batch_size(len(params), "ZjuBatch")
-        self._period = params[0].period if isinstance(params[0], ZjuParams) else None
-        models = [self._checked_model(i, p) for i, p in enumerate(params)]
+        super().__init__(params)
+        n = len(self)
         self._y = np.zeros((n, zju._NY))
         self._good = np.zeros((n, zju._NY))
         self._prm = np.zeros((n, zju._SIZE))
-        self._lg = np.zeros((n, models[0]._lg.size))
+        self._lg = np.zeros((n, self._first_models[0]._lg.size))
         self._work = np.zeros((n, 5, zju._NY))
         self._lo, self._hi = np.zeros(n), np.zeros(n)
         self._max_substep = np.zeros(n)
-        self._models: list[ZjuModel] = [None] * n  # type: ignore[list-item]
-        for i, model in enumerate(models):
-            self._adopt(i, model)
-        self._substeps = self.substeps(float(self._period))  # the period's, computed once
-        self._active = np.ones(n, dtype=np.bool_)
+        self._adopt_all()
+        self._substeps = self.substeps(self.period)  # the period's, computed once
         self.status = np.zeros(n, dtype=np.int64)  # the last period's status per plant (0: ok)
-        self.failed = np.zeros(n, dtype=np.bool_)
-        self._applied = np.array([m.params.valve.null_voltage for m in models])
-        self._t = np.zeros(n)
+        self._applied = np.array([m.params.valve.null_voltage for m in self._models])
         self._truth = np.empty((n, len(TRUTH_NAMES)))
-
-    def _checked_model(self, i: int, p: ZjuParams) -> ZjuModel:
-        if not isinstance(p, ZjuParams):
-            raise ParameterError(f"ZjuBatch: plant {i}'s parameters must be ZjuParams, got {type(p).__name__}")
-        if p.period != self._period:
-            raise ParameterError(f"ZjuBatch: plant {i}'s period {p.period!r} s is not plant 0's {self._period!r} s "
-                                 "(a batch steps all plants by one period)")
-        return ZjuModel(p)
 
     def _adopt(self, i: int, model: ZjuModel) -> None:
         """Make ``model``'s arrays rows of the batch (its reset, state and truth then read and write the batch)."""
@@ -115,54 +100,19 @@ class ZjuBatch:
         self._max_substep[i] = model.params.integrator.max_substep
         self._models[i] = model
 
-    def __len__(self) -> int:
-        return len(self._models)
-
-    @property
-    def models(self) -> tuple[ZjuModel, ...]:
-        """The plants, each a ZjuModel reading and writing its row of the batch (reset, state, truth)."""
-        return tuple(self._models)
-
-    @property
-    def params(self) -> tuple[ZjuParams, ...]:
-        return tuple(m.params for m in self._models)
-
-    @property
-    def period(self) -> float:
-        return float(self._period)  # type: ignore[arg-type]
-
-    @property
-    def t(self) -> np.ndarray:
-        """Simulated time of each plant since its reset [s]."""
-        return self._t.copy()
-
-    @property
-    def diverged(self) -> np.ndarray:
-        """Indices of the plants frozen by a failed period (their last good state kept)."""
-        return np.flatnonzero(~self._active)
-
     def reset(self, x0: float | Sequence[float] = 0.0) -> None:
         """Every plant to rest at ``x0`` [m] (one value, or one per plant; 0 is mid-stroke) at pbal, active again."""
-        starts = np.asarray(x0, dtype=float)
-        if starts.shape not in ((), (len(self),)):
-            raise ParameterError(f"ZjuBatch.reset: x0 must be one position or one per plant ({len(self)}), got "
-                                 f"shape {starts.shape}")
-        starts = np.broadcast_to(starts, (len(self),))
-        for i in range(len(self)):
-            self.reset_plant(i, float(starts[i]))
+        self._reset_positions(x0)
 
     def reset_plant(self, i: int, x0: float | None = None, params: ZjuParams | None = None) -> None:
         """Plant ``i`` to rest at ``x0`` [m] (None: ZjuModel.reset's default; with new ``params`` if given),
         active again."""
         if params is not None:
             self._adopt(i, self._checked_model(i, params))
-            self._substeps = self.substeps(float(self._period))
-        if x0 is None:
-            self._models[i].reset()
-        else:
-            self._models[i].reset(x0=x0)
+            self._substeps = self.substeps(self.period)
+        self._reset_model(i, x0)
         self._applied[i] = self._models[i].params.valve.null_voltage
-        self._active[i], self.status[i], self._t[i] = True, 0, 0.0
+        self.status[i] = 0
 
     def step(self, u: np.ndarray, h: float, mask: np.ndarray | None = None) -> np.ndarray:
         """Advance every active plant (of ``mask``, if given) by ``h`` [s] with valve voltages ``u`` [V] held.
@@ -172,35 +122,19 @@ class ZjuBatch:
         in :attr:`diverged` (:meth:`check` raises for it); CommandError for a command of the wrong
         shape or a non-finite one (naming the plants), or a bad ``h``.
         """
-        u = np.ascontiguousarray(u, dtype=float)
-        if u.shape != (len(self), 1):
-            raise CommandError(f"batch valve command must have shape ({len(self)}, 1) (u per plant), got shape "
-                               f"{u.shape}")
-        run = self._active if mask is None else self._active & np.asarray(mask, dtype=np.bool_)
-        if not np.isfinite(u).all() and not np.isfinite(u[run]).all():
-            bad = np.flatnonzero(run & ~np.isfinite(u[:, 0]))
-            raise CommandError(f"batch valve command not finite for plants {bad.tolist()}")
-        if not (h > 0.0 and math.isfinite(h)):
-            raise CommandError(f"step h = {h!r} s must be positive and finite")
+        u, run = self._checked_step(u, h, mask, 1)
         n = self._substeps if h == self._period else self.substeps(h)
         _step_batch(self._y, self._good, u[:, 0], self._lo, self._hi, h, n, self._prm, self._lg, self._work, run,
                     self._applied, self.status)
-        failed = run & (self.status != 0)
-        self.failed = failed  # the plants that failed in this period (frozen from now on)
-        self._active[failed] = False
-        self._t[run & ~failed] += h
+        self._freeze(run, run & (self.status != 0), h)
         return self._applied[:, None].copy()
 
     def substeps(self, h: float) -> np.ndarray:
         """Each plant's RK4 sub-steps for a step of ``h`` [s], as ZjuModel.step counts them."""
         return np.maximum(1, np.ceil(h / self._max_substep - 1e-9)).astype(np.int64)
 
-    def check(self) -> None:
-        """PlantDivergedError naming the frozen plants, if any."""
-        bad = self.diverged
-        if bad.size:
-            raise PlantDivergedError(f"zju batch: plants {bad.tolist()} diverged (status "
-                                     f"{self.status[bad].tolist()}); each is frozen at its last good state")
+    def _failure_detail(self, bad: np.ndarray) -> str:
+        return f" (status {self.status[bad].tolist()})"
 
     @property
     def state(self) -> np.ndarray:
