@@ -189,6 +189,7 @@ def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: arm_single_loop(plants[0], m))}
     for size in sizes:
         cases[f"batch_{size}"] = (size, lambda m, s=size: arm_batch_loop(plants[:s], m))
+    add_vector_cases(cases, "two_link", sizes, arm_law)
     best = best_rounds(cases, rounds, n)
     out: dict[str, object] = {"rig": "two_link", "method": "rk4", "periods": n, "period_s": period}
     for name, (size, _run) in cases.items():
@@ -196,15 +197,28 @@ def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     return out
 
 
-def env_loop(env: gymnasium.vector.VectorEnv, n: int) -> float:
-    """Seconds for n steps of a vector environment with the law on its observations (sensors, then reference)."""
+def hust_law(observation: np.ndarray) -> np.ndarray:
+    """u = 2.5 -+ kp (r - y) on a hust observation [position, p1, p2, reference...]."""
+    e = KP * (observation[:, 3] - observation[:, 0])
+    return np.column_stack([NULL + e, NULL - e])
+
+
+def zju_law(observation: np.ndarray) -> np.ndarray:
+    """u = 5 + kp (r - y) on a zju observation [position, velocity, pa, pb, ps, reference...]."""
+    return (ZJU_NULL + ZJU_KP * (observation[:, 5] - observation[:, 0]))[:, None]
+
+
+def arm_law(observation: np.ndarray) -> np.ndarray:
+    """tau = g0 + kp (r - q) on a two_link observation [q1, q2, r1, r2, ...]."""
+    return ARM_HOLD + ARM_KP * (observation[:, 2:4] - observation[:, 0:2])
+
+
+def env_loop(env: gymnasium.vector.VectorEnv, n: int, law: Callable[[np.ndarray], np.ndarray] = hust_law) -> float:
+    """Seconds for n steps of a vector environment with ``law`` on its observations (sensors, then reference)."""
     observation, _info = env.reset(seed=0)
-    u = np.empty((env.num_envs, 2))
     start = time.perf_counter()
     for _ in range(n):
-        e = KP * (observation[:, 3] - observation[:, 0])
-        u[:, 0], u[:, 1] = NULL + e, NULL - e
-        observation, *_ = env.step(u)
+        observation, *_ = env.step(law(observation))
     return time.perf_counter() - start
 
 
@@ -239,6 +253,15 @@ def measure(method: str, seconds: float, rounds: int, sizes: list[int], sync_siz
     return out
 
 
+def add_vector_cases(cases: dict[str, tuple[int, Callable[[int], float]]], rig: str, sizes: list[int],
+                     law: Callable[[np.ndarray], np.ndarray]) -> None:
+    """``vector_N``: RigVectorEnv of ``rig`` (mismatch draws, noise on, long episodes) driven by ``law``."""
+    episode = {"episode": 1000.0, "scenario": "mismatch", "sensor_noise": True}
+    for size in sizes:
+        vector = RigVectorEnv(rig, size, overrides=episode)
+        cases[f"vector_{size}"] = (size, lambda m, v=vector: env_loop(v, m, law))
+
+
 def best_rounds(cases: dict[str, tuple[int, Callable[[int], float]]], rounds: int, n: int) -> dict[str, float]:
     """Each case warmed up, then run for ``n`` periods in ``rounds`` alternated rounds; its best seconds."""
     for _size, run in cases.values():
@@ -260,6 +283,7 @@ def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
         "single": (1, lambda m: zju_single_loop(plants[0], r[:m + 1]))}
     for size in sizes:
         cases[f"batch_{size}"] = (size, lambda m, s=size: zju_batch_loop(plants[:s], r[:m + 1]))
+    add_vector_cases(cases, "zju", sizes, zju_law)
     best = best_rounds(cases, rounds, n)
     out: dict[str, object] = {"rig": "zju", "method": "rk4", "periods": n, "period_s": period}
     for name, (size, _run) in cases.items():
