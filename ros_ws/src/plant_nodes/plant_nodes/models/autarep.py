@@ -579,6 +579,22 @@ class AutarepModel:
         self.steps = 0
         self._t = 0.0
 
+    def set_state(self, state: np.ndarray) -> None:
+        """Put the plant in the state [q1..q5 [rad], v1..v5 [rad/s], z1..z5 [rad]] without a reset.
+
+        For prediction-error identification (:mod:`rig_experiments.identification`): a simulation
+        re-initialised from measurements at the start of each window. Time, the held command and the
+        clipping counters go on as they were.
+        """
+        s = np.asarray(state, dtype=float)
+        if s.shape != (3 * N_JOINTS,) or not np.all(np.isfinite(s)):
+            raise ValueError(f"state must be {3 * N_JOINTS} finite numbers [q, v, z], got {state!r}")
+        q = s[:N_JOINTS]
+        if np.any(q < self.lower) or np.any(q > self.upper):
+            raise ValueError(f"state {s.tolist()}: joint angles outside the limits [{self.lower.tolist()}, "
+                             f"{self.upper.tolist()}]")
+        self._y[:] = s
+
     def step(self, u: np.ndarray, h: float) -> np.ndarray:
         """Advance by ``h`` [s] with the command ``u`` (5 torques [N m] or duties) held; returns it as applied.
 
