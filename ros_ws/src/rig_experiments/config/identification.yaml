@@ -1,7 +1,7 @@
 # Identification from a bag (scripts/identify.py, rig_experiments.identification; docs/identification.md).
 # One section per supported rig. Source keys: H = plant_nodes/config/hust.yaml (its comments), S =
 # plant_nodes/config/scenarios.yaml (the mismatch ranges), D = derived here, A = a choice of this tool,
-# Z = plant_nodes/config/zju.yaml (its comments).
+# Z = plant_nodes/config/zju.yaml (its comments), U = plant_nodes/config/autarep.yaml (its comments).
 # Every key is required. Bounds are factors on the starting value (the rig's YAML with --plant-overrides).
 hust_identification:
   ros__parameters:
@@ -114,3 +114,58 @@ zju_identification:
               friction.stribeck_velocity, valve.max_area, valve.null_voltage, load.mass]
       low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3, 0.5, 0.95, 0.7]
       high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0, 2.0, 1.05, 1.5]
+
+autarep_identification:
+  ros__parameters:
+    # The identification experiment (identify.py --rig autarep --experiment prints it): run_experiment.py options.
+    # The computed-torque PD baseline (no friction compensation, docs/autarep.md "Controllers") on a 0.3 rad,
+    # 0.5 Hz elbow sine: the elbow sticks and slips at every reversal, crossing the Stribeck range at low
+    # velocity, while the PD holds the other joints (the shoulder against gravity, on its bristles).
+    experiment: [--controller, ctc_pd, --reference, joint_sine, --joint, elbow, --amplitude, "0.3", --frequency,
+                 "0.5", --duration, "4"]
+    # The other trajectory of the validation (scripts/identification_validation.py): the shoulder's sine instead.
+    validation_experiment: [--controller, ctc_pd, --reference, joint_sine, --joint, shoulder, --amplitude, "0.3",
+                            --frequency, "0.4", --duration, "4"]
+    # The mismatch scenario also draws a payload (0-1 kg, S) and the motors' Kt (+-10 %). The payload starts at the
+    # YAML's 0 kg, which a fit in log-parameters cannot leave: the validation pins it at 0 (a rig's known tool
+    # mass) and the fit is told so. Kt only moves the torque limits in torque mode, which the runs stay below.
+    validation_plant_overrides: "{robot.payload: 0.0}"
+    window_samples: 200           # samples per prediction window: 200 ms at 1 ms. At 40 ms a friction error moves
+                                  # a joint by about one encoder count within a window, and the nodes absorb it:
+                                  # on the seed-3 bag only sigma0, sigma1 and Fc came out identifiable (measured, A)
+    substeps: 1                   # RK4 sub-steps per period in the fit: the plant's own 1, with its extra sub-steps
+                                  # at speed (U: integrator comment of plant_nodes/config/autarep.yaml)
+    command_delay_samples: 0      # the command of sample k drives [t_k, t_k+1): lock-step timing (A)
+    window_velocity_bound: 3.0    # rad/s; bound of each window's fitted start velocity (3x the joints' ~1 rad/s, A)
+    node_bound: 20.0              # scales; each window's start angle within 20 quantisation levels of its reading (A)
+    velocity_filter:              # first guess of the window-start velocities: Savitzky-Golay derivative of q
+      samples: 31                 # samples (odd): 31 ms
+      order: 2                    # polynomial order
+    scales:                       # the arm's channels are weighted by their encoder's step / sqrt(12) (U
+      position: 1.05e-4           # counts_per_rev: 0.10 mrad on joints 1-3); these keys are unused (required)
+      velocity: 1.0e-2
+      pressure: 1.0e+3
+    confidence: 0.95              # 1; level of the reported intervals
+    autocorrelation_lag: 200      # samples (A: one window)
+    excitation:                   # what a bag needs before anything is fitted (the arm's units: rad, rad/s, N m)
+      min_duration: 1.0           # s of intact samples
+      min_travel: 0.02            # rad; some joint must move at least this (max - min of its encoder reading)
+      min_reversals: 2            # changes of the direction of motion of each joint that moves
+      reversal_velocity: 0.03     # rad/s; a direction counts once the filtered velocity exceeds this (A: vs / 2)
+      min_valve_span: 2.0         # N m; the torque command of each joint that moves must span this about 0
+    rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
+    least_squares:                # scipy.optimize.least_squares (trf, bounded)
+      max_nfev: 40                # residual evaluations at most (each is one simulation of the bag, 0.1 s; a
+                                  # Jacobian is 21 of them)
+      ftol: 1.0e-6
+      xtol: 1.0e-6
+      gtol: 1.0e-8
+      diff_step: 1.0e-3           # relative step of the finite-difference Jacobian (on the log-parameters)
+    # The one LuGre set of every joint (U friction, Table 1), bounds as factors on the starting value (S: the
+    # mismatch ranges, +-30 % and 0.67-1.5x, are within them). static_torque is fitted as coulomb_torque + an
+    # excess > 0, so Fs >= Fc always holds.
+    estimate:
+      names: [friction.sigma0, friction.sigma1, friction.sigma2, friction.coulomb_torque, friction.static_torque,
+              friction.stribeck_velocity]
+      low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3]
+      high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0]

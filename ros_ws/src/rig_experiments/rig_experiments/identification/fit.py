@@ -117,6 +117,9 @@ class Problem:
     # signals whose rows are already over their true scale (a reading's noise pinning a node): weighted as
     # given, not by their residual RMS, which a free variable per row makes too small (0.3 seen on zju)
     known_scale: tuple[int, ...] = ()
+    # a signal's weighted residual RMS below this is taken as this: a still joint's quantised reading, which the
+    # prediction from it meets almost exactly, would otherwise weigh its rows without limit (0: no floor)
+    scale_floor: float = 0.0
 
 
 def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], params: IdentificationParams,
@@ -144,7 +147,7 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     for i, name in enumerate(signals):
         r = result.fun[problem.signal_of == i]
         known = i in problem.known_scale or not r.size
-        scale[name] = 1.0 if known else float(np.sqrt(np.mean(r ** 2)))
+        scale[name] = 1.0 if known else max(float(np.sqrt(np.mean(r ** 2))), problem.scale_floor)
         inflation[name] = 1.0 if known else integrated_autocorrelation(r, params.autocorrelation_lag)
         rows[problem.signal_of == i] = 1.0 / (max(scale[name], 1e-300) * math.sqrt(inflation[name]))
     jac = sparse.csr_matrix(result.jac).multiply(rows[:, None]).tocsr()

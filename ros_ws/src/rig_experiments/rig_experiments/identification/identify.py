@@ -21,13 +21,15 @@ from msgs_bridge.errors import ParameterError
 from msgs_bridge.interfaces import rig_interface
 from msgs_bridge.params import describe, flatten
 from rig_experiments.identification import fit as fitting
+from rig_experiments.identification.autarep import AutarepPredictor
 from rig_experiments.identification.config import IdentificationParams, load_identification_params
-from rig_experiments.identification.data import Recording, check_excitation, read_recording
+from rig_experiments.identification.data import Recording, read_recording
 from rig_experiments.identification.hust import HustPredictor
 from rig_experiments.identification.shooting import ShootingPredictor
 from rig_experiments.identification.zju import ZjuPredictor
 
-PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor}
+PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor,
+                                                   "autarep": AutarepPredictor}
 SUPPORTED_RIGS = tuple(PREDICTORS)
 CORRELATION_LAGS = (1, 5)  # residual autocorrelation reported at these lags and at one window (samples)
 
@@ -112,7 +114,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
         raise ParameterError(f"estimate.names: the {rig} plant has no parameter {unknown[0]!r}")
     interface = rig_interface(rig)
     recording = read_recording(bag, rig, params)
-    check_excitation(recording, interface, params)
+    predictor_type.check_excitation(recording, interface, params)
     validations = []
     for other in validation:
         validations.append(read_recording(other, rig, params))

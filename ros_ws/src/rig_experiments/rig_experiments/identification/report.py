@@ -13,7 +13,8 @@ from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.identify import Identification, Prediction
 
 UNITS = {"position": ("mm", 1e3), "velocity": ("mm/s", 1e3), "p1": ("kPa", 1e-3), "p2": ("kPa", 1e-3),
-         "pa": ("kPa", 1e-3), "pb": ("kPa", 1e-3)}  # per predicted channel: display unit, factor from SI
+         "pa": ("kPa", 1e-3), "pb": ("kPa", 1e-3),  # per predicted channel: display unit, factor from SI
+         **{joint: ("mrad", 1e3) for joint in ("waist", "shoulder", "elbow", "wrist_pitch", "wrist_roll")}}
 FIGURE_SPAN_S = 1.0  # seconds of each bag shown in the time plots (the whole bag would be a smear)
 FIGURE_DPI = 80  # the figures go into the docs: readable, and about 100 kB each
 

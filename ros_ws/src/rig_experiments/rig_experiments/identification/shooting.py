@@ -32,10 +32,11 @@ import numpy as np
 from scipy import sparse
 
 from msgs_bridge.errors import ParameterError
+from msgs_bridge.interfaces import RigInterface
 from plant_nodes.errors import PlantDivergedError
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams
-from rig_experiments.identification.data import Recording, filtered_velocity
+from rig_experiments.identification.data import Recording, check_excitation, filtered_velocity
 
 
 class ShootingPredictor(ABC):
@@ -48,6 +49,9 @@ class ShootingPredictor(ABC):
     NODES: ClassVar[tuple[str, ...]] = ("velocity",)
     # (upper, lower) name suffixes of parameters fitted as lower + a positive excess (fit.Parameterisation)
     ORDERED: ClassVar[tuple[tuple[str, str], ...]] = ()
+    # plant overrides that turn the rig's sensor noise on, and the name of its noise seed (the validation's runs)
+    NOISE: ClassVar[Mapping[str, Any]] = {"sensors.noise": True}
+    NOISE_SEED: ClassVar[str] = "sensors.seed"
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         missing = [c for c in self.CHANNELS if c not in recording.channels]
@@ -70,6 +74,12 @@ class ShootingPredictor(ABC):
     @abstractmethod
     def starting_params(cls, overrides: Mapping[str, Any]) -> Any:
         """The rig's YAML with the user's overrides: where the fit starts and what it keeps fixed."""
+
+    @classmethod
+    def check_excitation(cls, recording: Recording, interface: RigInterface, params: IdentificationParams) -> None:
+        """IdentificationInputError when the bag does not excite what is fitted: the pneumatic rigs' checks
+        (:func:`.data.check_excitation`) unless the rig has its own."""
+        check_excitation(recording, interface, params)
 
     @abstractmethod
     def plant_params(self, values: Mapping[str, float]) -> Any:

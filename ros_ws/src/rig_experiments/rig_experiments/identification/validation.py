@@ -20,7 +20,7 @@ from msgs_bridge.errors import ParameterError
 from msgs_bridge.params import parse_yaml
 from rig_experiments.compare import bag_path_of
 from rig_experiments.experiment import ExperimentSpec, run_experiment
-from rig_experiments.identification.identify import Identification, identify
+from rig_experiments.identification.identify import PREDICTORS, Identification, identify
 from rig_experiments.identification.report import UNITS, write_report
 
 NOISE_SEED_OFFSET = 1000  # the other run's sensor-noise seed is the draw's seed plus this (a different noise)
@@ -81,11 +81,12 @@ def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, f
     identify from the first (told ``known``), predict the second, and write the report with the truth
     into ``out``."""
     known = dict(known or {})
+    predictor = PREDICTORS[rig]
     base = ["--scenario", "mismatch", "--scenario-seed", str(seed)]
-    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", flow({**known, "sensors.noise": True})],
+    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", flow({**known, **predictor.NOISE})],
                              runs / "fit_run"))
     other_bag = record(spec_of([*other_args, *base, "--plant-overrides",
-                                flow({**known, "sensors.noise": True, "sensors.seed": seed + NOISE_SEED_OFFSET})],
+                                flow({**known, **predictor.NOISE, predictor.NOISE_SEED: seed + NOISE_SEED_OFFSET})],
                                runs / "other_run"))
     ident = identify(fit_bag, rig, overrides=known, validation=[other_bag])
     truth = truth_of(fit_bag)

@@ -1,0 +1,146 @@
+"""Identification of the autarep arm from a bag (issue 19): a real lock-step bag of a drawn plant (the
+encoders' quantisation is its sensor error), identified back within the reported intervals with the arm's
+model in multiple-shooting form; bad input for autarep refused (exit 2)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from controller_nodes.reference_params import ReferenceParams
+from msgs_bridge.bags.reader import open_bag
+from msgs_bridge.interfaces import rig_interface
+from plant_nodes.models.autarep import load_autarep_params
+from rig_experiments.experiment import ExperimentSpec, run_experiment
+from rig_experiments.identification.autarep import AutarepPredictor
+from rig_experiments.identification.config import load_identification_params
+from rig_experiments.identification.data import IdentificationInputError, read_recording
+from rig_experiments.identification.identify import Identification, identify
+from tests.helpers import free_domain
+from tests.rig_experiments.test_identification import copy_bag
+
+pytestmark = pytest.mark.timeout(400)
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "identify.py"
+CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
+SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml ranges)
+EXPERIMENT = ReferenceParams(reference="joint_sine", joint="elbow", amplitude=0.3, frequency=0.5)  # the config's
+FITTED = ("friction.sigma2", "friction.coulomb_torque")
+PINNED = ("friction.sigma0", "friction.sigma1", "friction.static_torque", "friction.stribeck_velocity")
+
+
+def pinned_overrides() -> dict[str, float]:
+    """What the short test bag's plant keeps at the YAML's after the draw (so that the fast fit of FITTED alone
+    may hold the others at the YAML's), and the payload the validation pins too."""
+    friction = load_autarep_params().friction
+    return {**{name: float(getattr(friction, name.split(".")[1])) for name in PINNED}, "robot.payload": 0.0}
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 2 s lock-step run of the identification experiment on the drawn plant."""
+    root = tmp_path_factory.mktemp("identification_autarep")
+    plant = yaml.safe_dump({**pinned_overrides(), **AutarepPredictor.NOISE}, default_flow_style=True).strip()
+    with free_domain():
+        spec = ExperimentSpec(rig="autarep", controller="ctc_pd", reference=EXPERIMENT, duration=2.0,
+                              out=root / "fit", domain_id=int(os.environ["ROS_DOMAIN_ID"]), plant_overrides=plant,
+                              scenario="mismatch", scenario_seed=SEED)
+        result = run_experiment(spec)
+        assert result.exit_code == 0, result.message
+    return root / "fit"
+
+
+def fast_config(tmp_path: Path) -> Path:
+    """The tool's autarep config fitting FITTED only, in at most 15 evaluations."""
+    document = yaml.safe_load(CONFIG.read_text())
+    node = document["autarep_identification"]["ros__parameters"]
+    bounds = dict(zip(node["estimate"]["names"], zip(node["estimate"]["low"], node["estimate"]["high"],
+                                                      strict=True), strict=True))
+    node["estimate"] = {"names": list(FITTED), "low": [bounds[n][0] for n in FITTED],
+                        "high": [bounds[n][1] for n in FITTED]}
+    node["least_squares"]["max_nfev"] = 15
+    path = tmp_path / "identification.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+@pytest.fixture(scope="module")
+def fitted(bag: Path, tmp_path_factory: pytest.TempPathFactory) -> Identification:
+    config = fast_config(tmp_path_factory.mktemp("config"))
+    return identify(bag, "autarep", overrides=pinned_overrides(), config=config)
+
+
+def test_the_drawn_arm_is_identified_within_the_reported_intervals(fitted: Identification, bag: Path) -> None:
+    metadata = open_bag(bag / "bag").run_metadata
+    assert metadata is not None
+    truth = metadata["scenario"]["values"]  # read by the test only, never by the estimator
+    by_name = {e.name: e for e in fitted.result.estimates}
+    for e in by_name.values():  # the figures, in the test log
+        print(f"{e.name}: {e.value:.5g} +- {e.half_width:.3g} (true {truth[e.name]:.5g}, start {e.start:.5g})")
+    assert set(by_name) == set(FITTED)
+    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
+    assert not outside
+    assert all(e.identifiable for e in by_name.values())
+    # the draw moved the Coulomb level away from the YAML's; its interval excludes the start
+    e = by_name["friction.coulomb_torque"]
+    assert not e.low <= e.start <= e.high
+    assert fitted.result.cost < fitted.result.cost_start
+    stats = {p.label: p.statistics() for p in fitted.predictions}
+    # the moving elbow at about its encoder's quantisation, 0.10 mrad (step / sqrt(12))
+    assert stats["identified"]["elbow"]["rms"] < 2e-4
+    assert stats["identified"]["elbow"]["rms"] <= stats["start"]["elbow"]["rms"]
+
+
+def test_the_excitation_checks_are_the_arms(bag: Path) -> None:
+    params = load_identification_params("autarep")
+    interface = rig_interface("autarep")
+    recording = read_recording(bag, "autarep", params)
+    AutarepPredictor.check_excitation(recording, interface, params)  # the experiment passes
+    still = dataclasses.replace(recording, y=np.broadcast_to(recording.y[:1], recording.y.shape).copy())
+    with pytest.raises(IdentificationInputError, match=r"no joint moves over 20 mrad \(spans: waist 0.00"):
+        AutarepPredictor.check_excitation(still, interface, params)
+    elbow = recording.channels.index("elbow")
+    one_way = recording.u.copy()
+    one_way[:, elbow] = np.abs(one_way[:, elbow]) + 1.0
+    with pytest.raises(IdentificationInputError, match="joint elbow: its torque command elbow_torque spans"):
+        AutarepPredictor.check_excitation(dataclasses.replace(recording, u=one_way), interface, params)
+
+
+# ---- bad input -------------------------------------------------------------------------------------
+def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
+    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
+    return code, capsys.readouterr().err
+
+
+def test_an_autarep_bag_without_its_joint_states_names_the_topic(bag: Path, capsys, tmp_path: Path) -> None:
+    broken = copy_bag(bag, tmp_path / "bag", drop=("/autarep/joint_states",))
+    code, err = cli(capsys, broken, "--rig", "autarep", "--out", tmp_path / "out")
+    assert code == 2 and "lacks the topics" in err and "/autarep/joint_states" in err
+    broken = copy_bag(bag, tmp_path / "bag2", drop=("/autarep/command",))
+    code, err = cli(capsys, broken, "--rig", "autarep", "--out", tmp_path / "out")
+    assert code == 2 and "lacks the topics" in err and "/autarep/command" in err
+
+
+def test_an_autarep_bag_given_as_hust_is_refused(bag: Path, capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, bag, "--rig", "hust", "--out", tmp_path / "out")
+    assert code == 2 and "is a run of rig 'autarep', not of 'hust'" in err
+    code, err = cli(capsys, bag, "--rig", "autarep", "--out", tmp_path / "out", "--bounds",
+                    "{friction.nosuch: [0.5, 2]}")
+    assert code == 2 and "not an estimated parameter" in err
+
+
+def test_the_autarep_identification_experiment_is_printed() -> None:
+    done = subprocess.run([sys.executable, str(SCRIPT), "--rig", "autarep", "--experiment"], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "run_experiment.py --rig autarep --controller ctc_pd --reference joint_sine --joint elbow" in done.stdout
+    assert "--duration 4" in done.stdout
