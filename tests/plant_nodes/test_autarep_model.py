@@ -291,3 +291,32 @@ def test_compiled_dynamics_need_a_serial_chain_of_revolute_joints() -> None:
     branch.addJoint(first, pin.JointModelRZ(), pin.SE3.Identity(), "third")
     with pytest.raises(ParameterError, match="joint 'third' is not the child of joint 'second'"):
         pack_chain(branch)
+
+
+def test_set_state_continues_a_trajectory_exactly(params: AutarepParams) -> None:
+    """A window re-initialised at a recorded state (identification) goes on as the uninterrupted run did."""
+    a, b = AutarepModel(params), AutarepModel(params)
+    q0 = np.array([0.2, -0.5, 0.4, 0.1, -0.3])
+    a.reset(q0)
+    for k in range(400):
+        a.step(mixed_torques(a, q0, k * H), H)
+    middle = a.state
+    assert np.all(middle[10:] != 0.0)  # the bristles are deflected: set_state must carry them
+    for k in range(400, 600):
+        a.step(mixed_torques(a, q0, k * H), H)
+    b.set_state(middle)
+    assert_allclose(b.state, middle, rtol=0, atol=0)
+    for k in range(400, 600):
+        b.step(mixed_torques(b, q0, k * H), H)
+    assert_allclose(b.state, a.state, rtol=0, atol=1e-15)
+
+
+def test_set_state_refuses_a_bad_state(model: AutarepModel) -> None:
+    with pytest.raises(ValueError, match="15 finite numbers"):
+        model.set_state(np.zeros(14))
+    with pytest.raises(ValueError, match="15 finite numbers"):
+        model.set_state(np.full(15, math.nan))
+    outside = np.zeros(15)
+    outside[1] = 1.0  # the shoulder's upper limit is 0.61 rad
+    with pytest.raises(ValueError, match="outside the limits"):
+        model.set_state(outside)
