@@ -5,7 +5,8 @@
     python scripts/identify.py runs/ident --rig hust --out runs/ident_fit --validate runs/other
     python scripts/run_experiment.py --rig hust --plant-overrides "$(cat runs/ident_fit/estimates.yaml)" ...
     python scripts/identify.py --rig hust --experiment      # the run_experiment.py command of the excitation run
-    python scripts/identify.py runs/zju_identification --rig zju --out runs/zju_fit   # hust and zju are supported
+    python scripts/identify.py runs/zju_identification --rig zju --out runs/zju_fit
+    python scripts/identify.py runs/autarep_identification --rig autarep --out runs/arm_fit   # hust, zju, autarep
 
 Reads only the rig's sensor topics and its command topic (never the ground truth), fits the rig's own
 model in prediction-error (multiple-shooting) form and writes into ``--out``: ``estimates.yaml`` (dotted

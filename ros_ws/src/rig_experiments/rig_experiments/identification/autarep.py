@@ -16,6 +16,13 @@ Each channel's scale is its encoder's quantisation, step / sqrt(12) (``sensors.c
 that reading meets almost exactly: its residual's RMS is floored at one quantisation level
 (:attr:`.fit.Problem.scale_floor`), or its rows would weigh without limit.
 
+Measured on the validation (docs/identification.md "autarep"): the estimates are biased beyond their
+intervals (sigma1 44-72 % high), and the fit's optimum costs less than the true parameters with the true
+window starts, the gain in the still joints' rows: a still joint's reading stays on one count while the
+joint creeps within it on its bristles, an offset the fit matches with friction values that hold it at
+the count's centre. Predicting only the moving joints removed the bias on one seed but left sigma2 and vs
+not identifiable; not adopted (left open).
+
 The model holds one LuGre set for all five joints (``friction`` in autarep.yaml, Table 1): that set is what
 is fitted, from every joint at once. The excitation checks are the arm's (:meth:`AutarepPredictor.check_excitation`):
 ``excitation.min_travel`` [rad] of some joint, ``min_reversals`` of each joint that moves, and its torque
