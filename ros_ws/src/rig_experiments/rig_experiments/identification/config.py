@@ -45,7 +45,8 @@ class Scales:
 
 @dataclass(frozen=True)
 class Excitation:
-    """What a bag must show before anything is fitted."""
+    """What a bag must show before anything is fitted. The units are the pneumatic rigs'; a rig with its own
+    check reads them in its own (autarep: rad, rad/s and N m of torque command, its predictor's check)."""
 
     min_duration: float = positive("s", "intact samples needed")
     min_travel: float = positive("m", "range of the measured position needed")
