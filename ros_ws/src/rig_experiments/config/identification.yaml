@@ -114,3 +114,80 @@ zju_identification:
               friction.stribeck_velocity, valve.max_area, valve.null_voltage, load.mass]
       low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3, 0.5, 0.95, 0.7]
       high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0, 2.0, 1.05, 1.5]
+
+# The sandia flexible beam (docs/identification.md "sandia"). Source keys as above, plus B = plant_nodes/config/
+# sandia.yaml (its comments). The beam's predictor reads its own scales, bounds and checks from the section
+# sandia_beam_identification below (their units are rad, rad/s and m/s^2, not the piston rigs' m and Pa): the
+# keys of this section that only the piston rigs use (velocity_filter, scales, excitation but min_duration,
+# window_velocity_bound) are required by the shared loader and unused here.
+sandia_identification:
+  ros__parameters:
+    # The identification experiment (identify.py --rig sandia --experiment prints it): the classical SMC slews
+    # the hub 0.8 rad and back twice (its switching term saturates the amplifier at the start of each slew), so
+    # the tip accelerometer sees all three free-hub modes ring; each slew's ringing then decays for 1.5 s.
+    experiment: [--controller, smc, --reference, multistep, --targets, "0.8", "0.1", "0.8", "0.1", --times, "0",
+                 "1.5", "3", "4.5", --duration, "6", --steady-window, "1"]
+    # The other trajectory of the validation: the PID on other slews (another law, other amplitudes).
+    validation_experiment: [--controller, pid, --reference, multistep, --targets, "0.5", "1.2", "0.3", --times, "0",
+                            "2", "4", --duration, "6", --steady-window, "1"]
+    validation_plant_overrides: "{}"
+    window_samples: 500           # samples per prediction window: 0.5 s, 1 period of the first free-hub mode
+                                  # (2.2 Hz) and 7.7 of the third; a 3 % frequency error then shifts the third mode's
+                                  # phase by 0.23 cycle at a window's end: long enough for the damping, short enough
+                                  # for the fit to stay in the right valley (A)
+    substeps: 4                   # RK4 sub-steps per period: the plant's own (B: max_substep = period / 4)
+    command_delay_samples: 0      # the command of sample k drives [t_k, t_k+1): the lock-step timing (A)
+    window_velocity_bound: 20.0   # unused by sandia (the tachometer measures the hub velocity)
+    node_bound: 20.0              # scales; each window's start hub angle and velocity within 20 of its reading (A)
+    velocity_filter:              # unused by sandia
+      samples: 31
+      order: 2
+    scales:                       # unused by sandia (sandia_beam_identification.scales)
+      position: 1.0
+      velocity: 1.0
+      pressure: 1.0
+    confidence: 0.95              # 1; level of the reported intervals
+    autocorrelation_lag: 40       # samples; the interval inflation's lags (A: as the other rigs)
+    excitation:                   # only min_duration is used by sandia (sandia_beam_identification.excitation)
+      min_duration: 1.0           # s of intact samples
+      min_travel: 1.0
+      min_reversals: 0
+      reversal_velocity: 1.0
+      min_valve_span: 1.0
+    rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
+    least_squares:                # scipy.optimize.least_squares (trf, bounded)
+      max_nfev: 40                # residual evaluations at most (each a Jacobian of 14 simulations of the bag)
+      ftol: 1.0e-6
+      xtol: 1.0e-6
+      gtol: 1.0e-8
+      diff_step: 1.0e-4           # relative finite-difference step (on the log-parameters)
+    # The beam's YAML is parameterised by its physics, not per-mode frequencies: the modal frequencies follow
+    # from E (EI = E b t^3 / 12), the tip mass and the hub inertia, the damping of every mode from damping_ratio;
+    # the modal frequencies and damping ratios are reported as derived quantities (with intervals). Fitted: what
+    # the mismatch scenario draws (S): E, the damping ratio, the hub inertia, the torque constant and the tip
+    # mass. Not fitted apart: the density and the beam's dimensions (each frequency is (beta L)^2 sqrt(EI / rho A)
+    # / (2 pi L^2), so a factor on rho is one on 1 / E; held at the YAML's), Kb and Ra (Kt / Ra and Kt Kb / Ra
+    # scale the torque per volt and the back-EMF damping together: Kt is their common factor).
+    estimate:
+      names: [beam.youngs_modulus, beam.damping_ratio, hub.inertia, motor.torque_constant, tip.mass]
+      low: [0.7, 0.1, 0.5, 0.5, 0.01]
+      high: [1.4, 10.0, 2.0, 2.0, 5.0]
+
+# The beam predictor's own settings (rig_experiments.identification.sandia.BeamSettings).
+sandia_beam_identification:
+  ros__parameters:
+    tip_mass_start: 0.01          # kg; where the fit starts the tip mass when the YAML's is 0 (a log-parameter
+                                  # cannot start at 0): the middle of the mismatch scenario's 0-20 g (S)
+    scales:                       # expected residual of each signal, to weigh them in the fit
+      hub_angle: 4.5e-5           # rad; one encoder count / sqrt(12) (B: 2 pi / (4000 x 10) = 1.57e-4 rad)
+      hub_velocity: 2.0e-3        # rad/s; the tachometer's noise (B)
+      accel_tangential: 2.0e-2    # m/s^2; the accelerometer's noise (B)
+    modal_bound: 0.5              # m; bound of a window's start modal coordinate q_i (|w(L)| = 2 |q_i|, A)
+    modal_rate_bound: 20.0        # m/s; bound of a window's start modal rate (A)
+    excitation:
+      min_hub_travel: 0.2         # rad; the hub must slew at least this (max - min of the encoder)
+      min_accel_std: 0.5          # m/s^2; standard deviation of the tangential tip acceleration needed (25 x noise)
+      min_voltage_span: 2.0       # V; the motor command must span at least this
+    spectrum:                     # the frequency-domain cross-check (scipy.signal)
+      segment: 4096               # samples per Welch segment of the voltage -> tip acceleration estimate (A)
+      peak_band: 0.25             # 1; a mode's peak is searched within +-25 % of the identified frequency (A)

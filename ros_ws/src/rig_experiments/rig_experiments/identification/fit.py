@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -67,6 +67,7 @@ class FitResult:
     nfev: int
     status: str
     confidence: float
+    covariance: np.ndarray | None = field(default=None, repr=False, compare=False)  # of the values, in names order
 
 
 class Parameterisation:
@@ -156,7 +157,7 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)), units.get(n, ""),
                                bool(result.active_mask[i] != 0)) for i, n in enumerate(shape.names))
     return (FitResult(estimates, values, scale, inflation, float(0.5 * r0 @ r0), float(result.cost),
-                      int(result.nfev), str(result.message), params.confidence), result.x[p:])
+                      int(result.nfev), str(result.message), params.confidence, cov), result.x[p:])
 
 
 def fit_nuisance(problem: Problem, values: Mapping[str, float], params: IdentificationParams) -> np.ndarray:

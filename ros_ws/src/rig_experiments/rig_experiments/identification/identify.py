@@ -11,7 +11,7 @@ result.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,10 +24,12 @@ from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, load_identification_params
 from rig_experiments.identification.data import Recording, check_excitation, read_recording
 from rig_experiments.identification.hust import HustPredictor
+from rig_experiments.identification.sandia import SandiaPredictor
 from rig_experiments.identification.shooting import ShootingPredictor
 from rig_experiments.identification.zju import ZjuPredictor
 
-PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor}
+PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor,
+                                                  "sandia": SandiaPredictor}
 SUPPORTED_RIGS = tuple(PREDICTORS)
 CORRELATION_LAGS = (1, 5)  # residual autocorrelation reported at these lags and at one window (samples)
 
@@ -72,6 +74,8 @@ class Identification:
     result: fitting.FitResult
     predictions: tuple[Prediction, ...]  # start and identified model on the bag, then on each validation bag
     notes: tuple[str, ...]
+    # a rig's own report sections (its predictor's report_extras): 'json', 'markdown' lines, 'yaml_comments'
+    extras: dict[str, Any] = field(default_factory=dict)
 
     def estimates_yaml(self) -> str:
         """The estimates as dotted plant overrides, for ``run_experiment.py --plant-overrides "$(cat FILE)"``."""
@@ -82,6 +86,7 @@ class Identification:
         for e in self.result.estimates:
             tag = "" if e.identifiable else ", NOT IDENTIFIABLE from this bag"
             lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{tag}")
+        lines += self.extras.get("yaml_comments", [])
         return "\n".join(lines) + "\n"
 
 
@@ -112,7 +117,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
         raise ParameterError(f"estimate.names: the {rig} plant has no parameter {unknown[0]!r}")
     interface = rig_interface(rig)
     recording = read_recording(bag, rig, params)
-    check_excitation(recording, interface, params)
+    getattr(predictor_type, "check_excitation", check_excitation)(recording, interface, params)
     validations = []
     for other in validation:
         validations.append(read_recording(other, rig, params))
@@ -137,4 +142,6 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
               if not e.identifiable]
     notes += [f"{e.name} ended at a bound of the fit ({e.value:.4g} {e.unit}): widen it (--bounds) or doubt it"
               for e in result.estimates if e.at_bound]
-    return Identification(rig, recording, params, overrides, result, tuple(predictions), tuple(notes))
+    ident = Identification(rig, recording, params, overrides, result, tuple(predictions), tuple(notes))
+    extras = getattr(predictor_type, "report_extras", None)
+    return replace(ident, extras=extras(ident)) if extras else ident

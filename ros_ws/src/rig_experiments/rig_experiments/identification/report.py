@@ -13,7 +13,8 @@ from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.identify import Identification, Prediction
 
 UNITS = {"position": ("mm", 1e3), "velocity": ("mm/s", 1e3), "p1": ("kPa", 1e-3), "p2": ("kPa", 1e-3),
-         "pa": ("kPa", 1e-3), "pb": ("kPa", 1e-3)}  # per predicted channel: display unit, factor from SI
+         "pa": ("kPa", 1e-3), "pb": ("kPa", 1e-3), "hub_angle": ("mrad", 1e3), "hub_velocity": ("mrad/s", 1e3),
+         "accel_tangential": ("m/s^2", 1.0)}  # per predicted channel: display unit, factor from SI
 FIGURE_SPAN_S = 1.0  # seconds of each bag shown in the time plots (the whole bag would be a smear)
 FIGURE_DPI = 80  # the figures go into the docs: readable, and about 100 kB each
 
@@ -24,7 +25,7 @@ def report_data(ident: Identification) -> dict[str, Any]:
             "duration_s": rec.duration, "samples": len(rec.t), "window_samples": ident.params.window_samples,
             "plant_overrides": ident.overrides, "fit": fitting.summary(ident.result),
             "predictions": [{"bag": p.bag, "model": p.label, "signals": p.statistics()} for p in ident.predictions],
-            "notes": list(ident.notes)}
+            "notes": list(ident.notes), **({"rig_specific": ident.extras["json"]} if ident.extras else {})}
 
 
 def write_report(ident: Identification, out: Path, truth: dict[str, float] | None = None) -> dict[str, Path]:
@@ -63,6 +64,7 @@ def markdown(ident: Identification, data: dict[str, Any], figures: dict[str, str
             rho = [v for key, v in s.items() if key.startswith("autocorrelation")]
             lines.append(f"| `{p['bag']}` | {p['model']} | {name} | {s['rms'] * k:.4g} {unit} | {s['mean'] * k:.3g} | "
                          f"{s['std'] * k:.4g} | {', '.join(f'{r:.2f}' for r in rho)} |")
+    lines += ident.extras.get("markdown", [])
     if ident.notes:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in ident.notes]
     lines += [""] + [f"![{kind}]({name})" for kind, name in figures.items()]
