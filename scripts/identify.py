@@ -6,12 +6,15 @@
     python scripts/run_experiment.py --rig hust --plant-overrides "$(cat runs/ident_fit/estimates.yaml)" ...
     python scripts/identify.py --rig hust --experiment      # the run_experiment.py command of the excitation run
     python scripts/identify.py runs/zju_identification --rig zju --out runs/zju_fit   # hust and zju are supported
+    python scripts/identify.py runs/sandia_identification --rig sandia --out runs/sandia_fit   # and the sandia beam
 
 Reads only the rig's sensor topics and its command topic (never the ground truth), fits the rig's own
 model in prediction-error (multiple-shooting) form and writes into ``--out``: ``estimates.yaml`` (dotted
 plant overrides, for ``run_experiment.py --plant-overrides``), ``report.md`` and ``report.json`` (the
 estimates with their intervals, the measured against predicted RMS per signal, residual statistics),
-and PNG figures. A parameter whose interval is wider than its value is reported as not identifiable.
+and PNG figures (sandia: also the beam's modal frequencies and damping ratios derived from the estimates,
+with intervals, and a frequency-domain cross-check). A parameter whose interval is wider than its value
+is reported as not identifiable.
 Bad input (a bag without the needed topics, of another rig, too short or without excitation, a rig not
 supported yet, a malformed override or bound) is a message naming it and exit status 2.
 """

@@ -125,7 +125,7 @@ def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
 
 
 def test_rigs_not_supported_yet_and_unknown_rigs_are_refused(capsys, tmp_path: Path) -> None:
-    for rig in ("two_link", "sandia"):
+    for rig in ("two_link", "press"):
         code, err = cli(capsys, tmp_path, "--rig", rig, "--out", tmp_path / "out")
         assert code == 2 and f"not supported for rig '{rig}' yet" in err
     code, err = cli(capsys, tmp_path, "--rig", "nosuch", "--out", tmp_path / "out")

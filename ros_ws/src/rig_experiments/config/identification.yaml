@@ -156,7 +156,8 @@ sandia_identification:
       min_valve_span: 1.0
     rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
-      max_nfev: 40                # residual evaluations at most (each a Jacobian of 14 simulations of the bag)
+      max_nfev: 80                # evaluations at most (each a Jacobian: 14 simulations of the bag); 40 stopped one
+                                  # validation draw of three before it converged (docs/identification.md)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8

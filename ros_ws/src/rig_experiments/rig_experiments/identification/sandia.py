@@ -53,6 +53,7 @@ from rig_experiments.identification.shooting import ShootingPredictor
 
 SETTINGS_NODE = "sandia_beam_identification"
 CHANNELS = ("hub_angle", "hub_velocity", "accel_tangential")
+SCALE_OF = {c: c for c in CHANNELS}  # each channel's field of BeamScales
 TIP_SPECIFIC_FORCE = 6  # index of the tangential specific force in SandiaModel.tip's output
 LINEARISATION_STEP = 1e-7  # state step of the finite-difference linearisation at rest (the model is smooth there)
 DERIVED_STEP = 1e-5  # relative step of the derived quantities' gradients in the fitted values
@@ -129,7 +130,7 @@ class SandiaPredictor(ShootingPredictor):
 
     RIG = "sandia"
     CHANNELS = CHANNELS
-    SCALE_OF = {c: c for c in CHANNELS}
+    SCALE_OF = SCALE_OF
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         self.settings = load_beam_settings()

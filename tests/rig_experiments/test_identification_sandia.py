@@ -1,0 +1,150 @@
+"""Identification of the sandia beam from a bag (issue 19): a real lock-step bag of a drawn beam with sensor noise
+on, its physical parameters identified back within the reported intervals from the tip accelerometer, encoder and
+tachometer (never the ground truth), the modal frequencies derived and cross-checked against the bag's spectrum;
+bad input for sandia refused (exit 2)."""
+
+from __future__ import annotations
+
+import json
+import os
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from controller_nodes.reference_params import ReferenceParams
+from msgs_bridge.bags.reader import open_bag
+from plant_nodes.models.sandia import load_sandia_params
+from rig_experiments.experiment import ExperimentSpec, run_experiment
+from rig_experiments.identification.identify import Identification, identify
+from rig_experiments.identification.report import write_report
+from rig_experiments.identification.sandia import modal_properties
+from tests.helpers import free_domain
+from tests.rig_experiments.test_identification import copy_bag
+
+pytestmark = pytest.mark.timeout(400)
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "identify.py"
+CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
+SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml: E, damping ratio, hub inertia, Kt, tip mass)
+SLEW = ReferenceParams(reference="multistep", targets=(0.8, 0.1), times=(0.0, 1.5))  # the config's, shortened
+STILL = ReferenceParams(reference="step", target=0.0)  # the hub held where it starts: nothing rings
+
+
+@pytest.fixture(scope="module")
+def bags(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Real lock-step runs on the drawn beam, noise on: two slews of the SMC (3 s), and the hub held still."""
+    root = tmp_path_factory.mktemp("identification_sandia")
+    runs = {"fit": ("smc", SLEW, 3.0), "still": ("pid", STILL, 1.5)}
+    with free_domain():
+        for name, (controller, reference, duration) in runs.items():
+            spec = ExperimentSpec(rig="sandia", controller=controller, reference=reference, duration=duration,
+                                  out=root / name, domain_id=int(os.environ["ROS_DOMAIN_ID"]),
+                                  plant_overrides="{sensors.noise: true}", scenario="mismatch", scenario_seed=SEED)
+            result = run_experiment(spec)
+            assert result.exit_code == 0, result.message
+    return {name: root / name for name in runs}
+
+
+def fast_config(tmp_path: Path) -> Path:
+    """The tool's config with at most 40 evaluations of the sandia fit (20 left this 3 s bag's E 0.15 % off,
+    outside its interval; 40 brought every true value inside)."""
+    document = yaml.safe_load(CONFIG.read_text())
+    document["sandia_identification"]["ros__parameters"]["least_squares"]["max_nfev"] = 40
+    path = tmp_path / "identification.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+@pytest.fixture(scope="module")
+def fitted(bags: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) -> Identification:
+    return identify(bags["fit"], "sandia", config=fast_config(tmp_path_factory.mktemp("config")))
+
+
+def test_the_drawn_beam_is_identified_within_the_reported_intervals(fitted: Identification,
+                                                                    bags: dict[str, Path]) -> None:
+    metadata = open_bag(bags["fit"] / "bag").run_metadata
+    assert metadata is not None
+    truth = metadata["scenario"]["values"]  # read by the test only, never by the estimator
+    by_name = {e.name: e for e in fitted.result.estimates}
+    for e in by_name.values():  # the figures, in the test log
+        print(f"{e.name}: {e.value:.6g} +- {e.half_width:.3g} (true {truth[e.name]:.6g}, start {e.start:.6g})")
+    assert set(by_name) == {"beam.youngs_modulus", "beam.damping_ratio", "hub.inertia", "motor.torque_constant",
+                            "tip.mass"}
+    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
+    assert not outside
+    assert all(e.identifiable for e in by_name.values())
+    # the draw moved E by -2.5 % and the damping by -15 % (seed 3): the intervals exclude the YAML's values
+    for name in ("beam.youngs_modulus", "beam.damping_ratio"):
+        e = by_name[name]
+        assert not e.low <= e.start <= e.high, name
+    stats = {p.label: p.statistics() for p in fitted.predictions}
+    for channel in ("hub_angle", "hub_velocity", "accel_tangential"):
+        assert stats["identified"][channel]["rms"] < 0.7 * stats["start"][channel]["rms"], channel
+    # at the noise floor: 0.02 m/s^2 and 2 mrad/s (plant_nodes/config/sandia.yaml sensors)
+    assert stats["identified"]["accel_tangential"]["rms"] < 0.025
+    assert stats["identified"]["hub_velocity"]["rms"] < 0.0025
+
+
+def test_the_modes_are_derived_and_the_spectrum_agrees(fitted: Identification, bags: dict[str, Path]) -> None:
+    truth = open_bag(bags["fit"] / "bag").run_metadata["scenario"]["values"]
+    true_modes = modal_properties(load_sandia_params(overrides=truth))
+    modes = fitted.extras["json"]["modes"]
+    for row in modes:
+        f_true, zeta_true = true_modes[row["kind"]][row["mode"] - 1]
+        assert abs(row["hz"] - f_true) <= row["hz_half_width"], row
+        assert abs(row["zeta"] - zeta_true) <= row["zeta_half_width"], row
+    for peak in fitted.extras["json"]["spectral_peaks"]:  # an independent estimate from the same bag
+        assert abs(peak["peak_hz"] - peak["model_hz"]) < 2 * peak["resolution_hz"], peak
+
+
+def test_the_report_holds_the_modes_and_the_estimates_are_plant_overrides(fitted: Identification,
+                                                                          tmp_path: Path) -> None:
+    files = write_report(fitted, tmp_path / "out")
+    overrides = yaml.safe_load(files["estimates"].read_text())
+    plant = load_sandia_params(overrides=overrides)  # a valid --plant-overrides of the sandia rig
+    assert plant.beam.youngs_modulus == overrides["beam.youngs_modulus"]
+    assert "free_hub 1:" in files["estimates"].read_text()
+    text = files["markdown"].read_text()
+    assert "## Modes (derived from the estimates)" in text and "Frequency-domain cross-check" in text
+    data = json.loads(files["json"].read_text())
+    assert len(data["rig_specific"]["modes"]) == 6
+    assert files["fit"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---- bad input -------------------------------------------------------------------------------------
+def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
+    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
+    return code, capsys.readouterr().err
+
+
+def test_a_bag_without_the_accelerometer_names_it(bags, capsys, tmp_path: Path) -> None:
+    broken = copy_bag(bags["fit"], tmp_path / "bag", drop=("/sandia/tip/imu",))
+    code, err = cli(capsys, broken, "--rig", "sandia", "--out", tmp_path / "out")
+    assert code == 2 and "lacks the topics" in err and "/sandia/tip/imu" in err
+
+
+def test_a_bag_of_another_rig_given_as_sandia_is_refused(bags, capsys, tmp_path: Path) -> None:
+    metadata = {**open_bag(bags["fit"] / "bag").run_metadata, "rig": "hust"}
+    relabelled = copy_bag(bags["fit"], tmp_path / "bag", metadata=metadata)
+    code, err = cli(capsys, relabelled, "--rig", "sandia", "--out", tmp_path / "out")
+    assert code == 2 and "is a run of rig 'hust', not of 'sandia'" in err
+    code, err = cli(capsys, bags["fit"], "--rig", "hust", "--out", tmp_path / "out")
+    assert code == 2 and "is a run of rig 'sandia', not of 'hust'" in err
+
+
+def test_a_bag_without_excitation_is_refused(bags, capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, bags["still"], "--rig", "sandia", "--out", tmp_path / "out")
+    assert code == 2 and "no excitation" in err and "hub turns over" in err
+
+
+def test_the_sandia_identification_experiment_is_printed() -> None:
+    done = subprocess.run([sys.executable, str(SCRIPT), "--rig", "sandia", "--experiment"], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "run_experiment.py --rig sandia --controller smc --reference multistep" in done.stdout
+    assert "--duration 6" in done.stdout
