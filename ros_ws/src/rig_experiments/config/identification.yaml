@@ -123,8 +123,8 @@ zju_identification:
 sandia_identification:
   ros__parameters:
     # The identification experiment (identify.py --rig sandia --experiment prints it): the classical SMC slews
-    # the hub 0.8 rad and back twice (its switching term saturates the amplifier at the start of each slew), so
-    # the tip accelerometer sees all three free-hub modes ring; each slew's ringing then decays for 1.5 s.
+    # the hub 0.8 rad and back twice (its voltage jumps to 4-5 V at the start of each slew, unclamped), so the tip
+    # accelerometer sees all three free-hub modes ring (+-11 m/s^2); each slew's ringing then decays for 1.5 s.
     experiment: [--controller, smc, --reference, multistep, --targets, "0.8", "0.1", "0.8", "0.1", --times, "0",
                  "1.5", "3", "4.5", --duration, "6", --steady-window, "1"]
     # The other trajectory of the validation: the PID on other slews (another law, other amplitudes).
@@ -156,8 +156,8 @@ sandia_identification:
       min_valve_span: 1.0
     rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
-      max_nfev: 80                # evaluations at most (each a Jacobian: 14 simulations of the bag); 40 stopped one
-                                  # validation draw of three before it converged (docs/identification.md)
+      max_nfev: 80                # evaluations at most (each a Jacobian: 14 simulations of the bag); seeds 3 and 8 of
+                                  # the validation converge in 19-43, seed 5 ends at the limit (docs/identification.md)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8
