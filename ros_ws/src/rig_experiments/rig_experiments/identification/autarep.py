@@ -43,7 +43,13 @@ from plant_nodes.models import lugre
 from plant_nodes.models.autarep import N_JOINTS, AutarepModel, AutarepParams, load_autarep_params
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams
-from rig_experiments.identification.data import IdentificationInputError, Recording, count_reversals, filtered_velocity
+from rig_experiments.identification.data import (
+    IdentificationInputError,
+    Recording,
+    count_reversals,
+    filtered_velocity,
+    refuse_if_short,
+)
 from rig_experiments.identification.shooting import ShootingPredictor
 
 JOINTS = ("waist", "shoulder", "elbow", "wrist_pitch", "wrist_roll")  # the encoder channels, in state order
@@ -87,9 +93,7 @@ class AutarepPredictor(ShootingPredictor):
         reverses ``min_reversals`` times with a torque command crossing zero over ``min_valve_span`` N m."""
         need = params.excitation
         where = f"bag {recording.path}"
-        if recording.duration < need.min_duration:
-            raise IdentificationInputError(f"{where} holds {recording.duration:.3f} s of intact samples, at least "
-                                           f"{need.min_duration:g} s are needed")
+        refuse_if_short(where, recording.duration, need.min_duration)
         moving = moving_joints(recording, need.min_travel)
         if not moving:
             spans = ", ".join(f"{j} {np.ptp(recording.channel(j)) * 1e3:.2f}" for j in JOINTS)

@@ -67,7 +67,7 @@ def read_recording(path: str | Path, rig: str, params: IdentificationParams) -> 
         raise IdentificationInputError(f"bag {bag_dir} lacks the topics (or their messages) {', '.join(missing)} "
                                        f"that identifying rig '{rig}' needs (it has: {', '.join(sorted(bag.topics))})")
     run = load_run(bag_dir)
-    _refuse_if_short(f"bag {bag_dir}", _shortest_span(run, wanted), params.excitation.min_duration)
+    refuse_if_short(f"bag {bag_dir}", _shortest_span(run, wanted), params.excitation.min_duration)
     columns = []
     stamps = None
     for sensor in sensors:
@@ -99,7 +99,8 @@ def _shortest_span(run: Run, topics: list[str]) -> float:
     return min(spans)
 
 
-def _refuse_if_short(where: str, duration: float, min_duration: float) -> None:
+def refuse_if_short(where: str, duration: float, min_duration: float) -> None:
+    """IdentificationInputError when ``duration`` [s] of intact samples is under ``min_duration``."""
     if duration < min_duration:
         raise IdentificationInputError(f"{where} holds {duration:.3f} s of intact samples, at least "
                                        f"{min_duration:g} s are needed")
@@ -156,7 +157,7 @@ def check_excitation(recording: Recording, interface: RigInterface, params: Iden
     """IdentificationInputError when the bag is too short or does not excite what is fitted."""
     need = params.excitation
     where = f"bag {recording.path}"
-    _refuse_if_short(where, recording.duration, need.min_duration)
+    refuse_if_short(where, recording.duration, need.min_duration)
     x = recording.channel("position")
     travel = float(x.max() - x.min())
     if travel < need.min_travel:

@@ -81,6 +81,12 @@ class ShootingPredictor(ABC):
         (:func:`.data.check_excitation`) unless the rig has its own."""
         check_excitation(recording, interface, params)
 
+    @classmethod
+    def report_extras(cls, ident: Any) -> dict[str, Any]:
+        """A rig's own report sections for an :class:`.identify.Identification`: 'json' (report.json's
+        ``rig_specific``), 'markdown' lines and 'yaml_comments' (estimates.yaml); none by default."""
+        return {}
+
     @abstractmethod
     def plant_params(self, values: Mapping[str, float]) -> Any:
         """The plant's parameters with the fitted ``values``, at the recording's period and the fit's sub-steps."""
