@@ -4,37 +4,39 @@ intervals, another trajectory predicted better than by the nominal model, and ev
 from __future__ import annotations
 
 import json
-import os
-import runpy
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 from controller_nodes.reference_params import ReferenceParams
-from msgs_bridge.bags.metadata import RUN_METADATA
 from msgs_bridge.bags.reader import open_bag
-from msgs_bridge.bags.writer import BagWriter
 from msgs_bridge.params import parse_yaml
 from plant_nodes.models.hust import load_hust_params
-from rig_experiments.experiment import ExperimentSpec, run_experiment, validate
+from rig_experiments.experiment import ExperimentSpec, validate
 from rig_experiments.identification.identify import Identification, identify
 from rig_experiments.identification.report import write_report
 from tests.helpers import free_domain
+from tests.rig_experiments.identification_support import (
+    ROOT,
+    SCRIPT,
+    cli,
+    copy_bag,
+    fast_config,
+    record_run,
+    truth_of,
+)
 
 pytestmark = pytest.mark.timeout(400)
 
-ROOT = Path(__file__).resolve().parents[2]
-SCRIPT = ROOT / "scripts" / "identify.py"
-CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
 SEED = 3  # the mismatch draw identified (plant_nodes/config/scenarios.yaml ranges)
 NOISE = "{sensors.noise: true}"
 EXPERIMENT = ReferenceParams(reference="sine", offset=0.15, amplitude=0.1, frequency=0.25)  # config's experiment
 OTHER = ReferenceParams(reference="multistep", targets=(0.1, 0.2, 0.12), times=(0.0, 0.5, 1.0))
 CLOSED = ("{segments.kind: [hold], segments.start: [0.0], segments.value: [0.0], segments.frequency: [0.0], "
           "segments.bias: [0.0]}")  # the open-loop programme with both valves closed: nothing moves
+VALVE_AREAS = ("valves.coefficient_supply", "valves.coefficient_exhaust")  # a fast fit of these alone
 
 
 @pytest.fixture(scope="module")
@@ -46,25 +48,14 @@ def bags(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
             "other": ("mss_lugre", OTHER, 1.5, "{sensors.noise: true, sensors.seed: 7}", ""),
             "still": ("openloop", OTHER, 1.2, NOISE, CLOSED)}
     with free_domain():
-        for name, (controller, reference, duration, plant, law) in runs.items():
-            spec = ExperimentSpec(rig="hust", controller=controller, reference=reference, duration=duration,
-                                  out=root / name, domain_id=int(os.environ["ROS_DOMAIN_ID"]), plant_overrides=plant,
-                                  controller_overrides=law, scenario="mismatch", scenario_seed=SEED)
-            result = run_experiment(spec)
-            assert result.exit_code == 0, result.message
-    return {name: root / name for name in runs}
+        return {name: record_run(root / name, "hust", controller, reference, duration, plant_overrides=plant,
+                                 controller_overrides=law, scenario_seed=SEED)
+                for name, (controller, reference, duration, plant, law) in runs.items()}
 
 
 @pytest.fixture(scope="module")
 def fitted(bags: dict[str, Path]) -> Identification:
     return identify(bags["fit"], "hust", validation=[bags["other"]])
-
-
-def truth_of(bag: Path) -> dict[str, float]:
-    """The drawn plant (run metadata 'scenario'): read by the test only, never by the estimator."""
-    metadata = open_bag(bag / "bag").run_metadata
-    assert metadata is not None
-    return metadata["scenario"]["values"]
 
 
 def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bags) -> None:
@@ -118,12 +109,6 @@ def test_the_report_and_the_estimates_yaml_that_run_experiment_accepts(fitted: I
 
 
 # ---- bad input -------------------------------------------------------------------------------------
-def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
-    """scripts/identify.py's main in this process (its module run as a script is tested once, below)."""
-    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
-    return code, capsys.readouterr().err
-
-
 def test_rigs_not_supported_yet_and_unknown_rigs_are_refused(capsys, tmp_path: Path) -> None:
     for rig in ("two_link", "press"):
         code, err = cli(capsys, tmp_path, "--rig", rig, "--out", tmp_path / "out")
@@ -146,26 +131,6 @@ def test_the_script_runs_on_its_own_and_prints_the_identification_experiment() -
                           text=True, timeout=120, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert "run_experiment.py --rig hust --controller mss_lugre --reference sine" in done.stdout
-
-
-def copy_bag(source: Path, target: Path, *, drop: tuple[str, ...] = (), metadata: dict | None = None,
-             lose: tuple[str, range] | None = None) -> Path:
-    """A copy of ``source``'s bag without the ``drop`` topics, its run metadata replaced by ``metadata``, and
-    ``lose = (topic, indices)``: those messages of that topic lost."""
-    bag = open_bag(source / "bag")
-    seen: dict[str, int] = {}
-    with BagWriter(target, flush_period_s=float("inf")) as writer:
-        for name, values in bag.mcap_metadata.items():
-            writer.add_metadata(name, metadata if metadata and name == RUN_METADATA else values)
-        for info in bag.topics.values():
-            if info.name not in drop:
-                writer.add_topic_info(info)
-        for message in bag.messages():
-            index = seen[message.topic] = seen.get(message.topic, -1) + 1
-            if message.topic in drop or (lose and message.topic == lose[0] and index in lose[1]):
-                continue
-            writer.write(message.topic, message.log_time_ns, message.data, publish_time_ns=message.publish_time_ns)
-    return target
 
 
 def test_a_bag_without_the_needed_topics_names_them(bags, capsys, tmp_path: Path) -> None:
@@ -191,22 +156,11 @@ def cut(source: Path, target: Path, fraction: float) -> Path:
     return target
 
 
-def small_config(tmp_path: Path) -> Path:
-    """The tool's config fitting only the two valve areas in a few evaluations (a fast fit for these tests)."""
-    document = yaml.safe_load(CONFIG.read_text())
-    node = document["hust_identification"]["ros__parameters"]
-    node["estimate"] = {"names": ["valves.coefficient_supply", "valves.coefficient_exhaust"], "low": [0.3, 0.3],
-                        "high": [3.0, 3.0]}
-    node["least_squares"]["max_nfev"] = 3
-    path = tmp_path / "identification.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
-
-
 def test_a_bag_cut_short_by_a_crash_is_used_as_far_as_it_is_intact_and_said_so(bags, capsys,
                                                                                 tmp_path: Path) -> None:
     bag = cut(bags["fit"], tmp_path / "bag", 0.75)
-    code, err = cli(capsys, bag, "--rig", "hust", "--out", tmp_path / "out", "--config", small_config(tmp_path))
+    code, err = cli(capsys, bag, "--rig", "hust", "--out", tmp_path / "out", "--config",
+                    fast_config(tmp_path, "hust", 3, VALVE_AREAS, {name: (0.3, 3.0) for name in VALVE_AREAS}))
     assert code == 0, err
     assert "was cut short" in err and "of intact samples were used" in err
     report = json.loads((tmp_path / "out" / "report.json").read_text())

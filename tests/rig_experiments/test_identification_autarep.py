@@ -5,8 +5,6 @@ model in multiple-shooting form; bad input for autarep refused (exit 2)."""
 from __future__ import annotations
 
 import dataclasses
-import os
-import runpy
 import subprocess
 import sys
 from pathlib import Path
@@ -16,22 +14,17 @@ import pytest
 import yaml
 
 from controller_nodes.reference_params import ReferenceParams
-from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.interfaces import rig_interface
 from plant_nodes.models.autarep import load_autarep_params
-from rig_experiments.experiment import ExperimentSpec, run_experiment
 from rig_experiments.identification.autarep import AutarepPredictor
 from rig_experiments.identification.config import load_identification_params
 from rig_experiments.identification.data import IdentificationInputError, read_recording
 from rig_experiments.identification.identify import Identification, identify
 from tests.helpers import free_domain
-from tests.rig_experiments.test_identification import copy_bag
+from tests.rig_experiments.identification_support import SCRIPT, cli, copy_bag, fast_config, record_run, truth_of
 
 pytestmark = pytest.mark.timeout(400)
 
-ROOT = Path(__file__).resolve().parents[2]
-SCRIPT = ROOT / "scripts" / "identify.py"
-CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
 SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml ranges)
 EXPERIMENT = ReferenceParams(reference="joint_sine", joint="elbow", amplitude=0.3, frequency=0.5)  # the config's
 FITTED = ("friction.sigma2", "friction.coulomb_torque")
@@ -48,41 +41,21 @@ def pinned_overrides() -> dict[str, float]:
 @pytest.fixture(scope="module")
 def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A 2 s lock-step run of the identification experiment on the drawn plant."""
-    root = tmp_path_factory.mktemp("identification_autarep")
     plant = yaml.safe_dump({**pinned_overrides(), **AutarepPredictor.NOISE}, default_flow_style=True).strip()
     with free_domain():
-        spec = ExperimentSpec(rig="autarep", controller="ctc_pd", reference=EXPERIMENT, duration=2.0,
-                              out=root / "fit", domain_id=int(os.environ["ROS_DOMAIN_ID"]), plant_overrides=plant,
-                              scenario="mismatch", scenario_seed=SEED)
-        result = run_experiment(spec)
-        assert result.exit_code == 0, result.message
-    return root / "fit"
-
-
-def fast_config(tmp_path: Path) -> Path:
-    """The tool's autarep config fitting FITTED only, in at most 15 evaluations."""
-    document = yaml.safe_load(CONFIG.read_text())
-    node = document["autarep_identification"]["ros__parameters"]
-    bounds = dict(zip(node["estimate"]["names"], zip(node["estimate"]["low"], node["estimate"]["high"],
-                                                      strict=True), strict=True))
-    node["estimate"] = {"names": list(FITTED), "low": [bounds[n][0] for n in FITTED],
-                        "high": [bounds[n][1] for n in FITTED]}
-    node["least_squares"]["max_nfev"] = 15
-    path = tmp_path / "identification.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
+        return record_run(tmp_path_factory.mktemp("identification_autarep") / "fit", "autarep", "ctc_pd",
+                          EXPERIMENT, 2.0, plant_overrides=plant, scenario_seed=SEED)
 
 
 @pytest.fixture(scope="module")
 def fitted(bag: Path, tmp_path_factory: pytest.TempPathFactory) -> Identification:
-    config = fast_config(tmp_path_factory.mktemp("config"))
+    """FITTED only, in at most 15 evaluations."""
+    config = fast_config(tmp_path_factory.mktemp("config"), "autarep", 15, FITTED)
     return identify(bag, "autarep", overrides=pinned_overrides(), config=config)
 
 
 def test_the_drawn_arm_is_identified_within_the_reported_intervals(fitted: Identification, bag: Path) -> None:
-    metadata = open_bag(bag / "bag").run_metadata
-    assert metadata is not None
-    truth = metadata["scenario"]["values"]  # read by the test only, never by the estimator
+    truth = truth_of(bag)
     by_name = {e.name: e for e in fitted.result.estimates}
     for e in by_name.values():  # the figures, in the test log
         print(f"{e.name}: {e.value:.5g} +- {e.half_width:.3g} (true {truth[e.name]:.5g}, start {e.start:.5g})")
@@ -116,11 +89,6 @@ def test_the_excitation_checks_are_the_arms(bag: Path) -> None:
 
 
 # ---- bad input -------------------------------------------------------------------------------------
-def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
-    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
-    return code, capsys.readouterr().err
-
-
 def test_an_autarep_bag_without_its_joint_states_names_the_topic(bag: Path, capsys, tmp_path: Path) -> None:
     broken = copy_bag(bag, tmp_path / "bag", drop=("/autarep/joint_states",))
     code, err = cli(capsys, broken, "--rig", "autarep", "--out", tmp_path / "out")

@@ -6,8 +6,6 @@ bad input for sandia refused (exit 2)."""
 from __future__ import annotations
 
 import json
-import os
-import runpy
 import subprocess
 import sys
 from pathlib import Path
@@ -18,18 +16,14 @@ import yaml
 from controller_nodes.reference_params import ReferenceParams
 from msgs_bridge.bags.reader import open_bag
 from plant_nodes.models.sandia import load_sandia_params
-from rig_experiments.experiment import ExperimentSpec, run_experiment
 from rig_experiments.identification.identify import Identification, identify
 from rig_experiments.identification.report import write_report
 from rig_experiments.identification.sandia import modal_properties
 from tests.helpers import free_domain
-from tests.rig_experiments.test_identification import copy_bag
+from tests.rig_experiments.identification_support import SCRIPT, cli, copy_bag, fast_config, record_run, truth_of
 
 pytestmark = pytest.mark.timeout(400)
 
-ROOT = Path(__file__).resolve().parents[2]
-SCRIPT = ROOT / "scripts" / "identify.py"
-CONFIG = ROOT / "ros_ws" / "src" / "rig_experiments" / "config" / "identification.yaml"
 SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml: E, damping ratio, hub inertia, Kt, tip mass)
 SLEW = ReferenceParams(reference="multistep", targets=(0.8, 0.1), times=(0.0, 1.5))  # the config's, shortened
 STILL = ReferenceParams(reference="step", target=0.0)  # the hub held where it starts: nothing rings
@@ -41,35 +35,21 @@ def bags(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("identification_sandia")
     runs = {"fit": ("smc", SLEW, 3.0), "still": ("pid", STILL, 1.5)}
     with free_domain():
-        for name, (controller, reference, duration) in runs.items():
-            spec = ExperimentSpec(rig="sandia", controller=controller, reference=reference, duration=duration,
-                                  out=root / name, domain_id=int(os.environ["ROS_DOMAIN_ID"]),
-                                  plant_overrides="{sensors.noise: true}", scenario="mismatch", scenario_seed=SEED)
-            result = run_experiment(spec)
-            assert result.exit_code == 0, result.message
-    return {name: root / name for name in runs}
-
-
-def fast_config(tmp_path: Path) -> Path:
-    """The tool's config with at most 40 evaluations of the sandia fit (20 left this 3 s bag's E 0.15 % off,
-    outside its interval; 40 brought every true value inside)."""
-    document = yaml.safe_load(CONFIG.read_text())
-    document["sandia_identification"]["ros__parameters"]["least_squares"]["max_nfev"] = 40
-    path = tmp_path / "identification.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
+        return {name: record_run(root / name, "sandia", controller, reference, duration,
+                                 plant_overrides="{sensors.noise: true}", scenario_seed=SEED)
+                for name, (controller, reference, duration) in runs.items()}
 
 
 @pytest.fixture(scope="module")
 def fitted(bags: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) -> Identification:
-    return identify(bags["fit"], "sandia", config=fast_config(tmp_path_factory.mktemp("config")))
+    """At most 40 evaluations (20 left this 3 s bag's E 0.15 % off, outside its interval; 40 brought every
+    true value inside)."""
+    return identify(bags["fit"], "sandia", config=fast_config(tmp_path_factory.mktemp("config"), "sandia", 40))
 
 
 def test_the_drawn_beam_is_identified_within_the_reported_intervals(fitted: Identification,
                                                                     bags: dict[str, Path]) -> None:
-    metadata = open_bag(bags["fit"] / "bag").run_metadata
-    assert metadata is not None
-    truth = metadata["scenario"]["values"]  # read by the test only, never by the estimator
+    truth = truth_of(bags["fit"])
     by_name = {e.name: e for e in fitted.result.estimates}
     for e in by_name.values():  # the figures, in the test log
         print(f"{e.name}: {e.value:.6g} +- {e.half_width:.3g} (true {truth[e.name]:.6g}, start {e.start:.6g})")
@@ -91,7 +71,7 @@ def test_the_drawn_beam_is_identified_within_the_reported_intervals(fitted: Iden
 
 
 def test_the_modes_are_derived_and_the_spectrum_agrees(fitted: Identification, bags: dict[str, Path]) -> None:
-    truth = open_bag(bags["fit"] / "bag").run_metadata["scenario"]["values"]
+    truth = truth_of(bags["fit"])
     true_modes = modal_properties(load_sandia_params(overrides=truth))
     modes = fitted.extras["json"]["modes"]
     for row in modes:
@@ -117,11 +97,6 @@ def test_the_report_holds_the_modes_and_the_estimates_are_plant_overrides(fitted
 
 
 # ---- bad input -------------------------------------------------------------------------------------
-def cli(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str]:
-    code = runpy.run_path(str(SCRIPT))["main"]([str(a) for a in args])
-    return code, capsys.readouterr().err
-
-
 def test_a_bag_without_the_accelerometer_names_it(bags, capsys, tmp_path: Path) -> None:
     broken = copy_bag(bags["fit"], tmp_path / "bag", drop=("/sandia/tip/imu",))
     code, err = cli(capsys, broken, "--rig", "sandia", "--out", tmp_path / "out")
