@@ -13,12 +13,12 @@ a law) turns the position reading into the two valve voltages, u = 2.5 -+ kp (r 
 config/gym_env.yaml. Figures per integrator (``--methods``; rk4 is the default): wall time per period,
 per plant-step, and the aggregate real-time factor N * rig time / wall time (one process: one core).
 
-With ``--rigs`` including zju: ``single`` and ``batch`` N for the zju plant (ZjuModel + ZjuSensors against
-ZjuBatch + ZjuBatchSensors; RK4, its only integrator; no vector environment yet), the law
-u = 5 + kp (r - y) on its mismatch draws, tracking the same sine about mid-stroke.
+With ``--rigs`` including zju: ``single``, ``batch`` N and ``vector`` N for the zju plant (ZjuModel +
+ZjuSensors against ZjuBatch + ZjuBatchSensors; RK4, its only integrator), the law u = 5 + kp (r - y) on
+its mismatch draws, tracking the same sine about mid-stroke.
 
 With ``--rigs`` including two_link: TwoLinkModel + JointEncoders against TwoLinkBatch +
-TwoLinkBatchEncoders (mismatch draws, RK4 with one sub-step a 1 ms period), the law
+TwoLinkBatchEncoders and its ``vector`` N (mismatch draws, RK4 with one sub-step a 1 ms period), the law
 tau = g0 + kp (r - q) per joint about the starting point (a stiff spring; the benchmark's law).
 
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
