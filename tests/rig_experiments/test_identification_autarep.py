@@ -73,6 +73,14 @@ def test_the_drawn_arm_is_identified_within_the_reported_intervals(fitted: Ident
     assert stats["identified"]["elbow"]["rms"] <= stats["start"]["elbow"]["rms"]
 
 
+def test_every_autarep_fit_says_its_intervals_are_too_narrow(fitted: Identification) -> None:
+    """What the validation found (docs/identification.md 'autarep') travels with every fit."""
+    assert any("the autarep intervals are too narrow" in note for note in fitted.notes)
+    text = fitted.estimates_yaml()
+    assert "# caveat: the autarep intervals are too narrow" in text
+    assert set(yaml.safe_load(text)) == set(FITTED)  # still a plain override mapping
+
+
 def test_the_excitation_checks_are_the_arms(bag: Path) -> None:
     params = load_identification_params("autarep")
     interface = rig_interface("autarep")

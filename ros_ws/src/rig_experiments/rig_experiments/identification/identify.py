@@ -87,6 +87,7 @@ class Identification:
         for e in self.result.estimates:
             tag = "" if e.identifiable else ", NOT IDENTIFIABLE from this bag"
             lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{tag}")
+        lines += [f"# caveat: {c}" for c in PREDICTORS[self.rig].CAVEATS]
         lines += self.extras.get("yaml_comments", [])
         return "\n".join(lines) + "\n"
 
@@ -143,5 +144,6 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
               if not e.identifiable]
     notes += [f"{e.name} ended at a bound of the fit ({e.value:.4g} {e.unit}): widen it (--bounds) or doubt it"
               for e in result.estimates if e.at_bound]
+    notes += predictor_type.CAVEATS
     ident = Identification(rig, recording, params, overrides, result, tuple(predictions), tuple(notes))
     return replace(ident, extras=predictor_type.report_extras(ident))

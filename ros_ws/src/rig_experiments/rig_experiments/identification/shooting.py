@@ -52,6 +52,9 @@ class ShootingPredictor(ABC):
     # plant overrides that turn the rig's sensor noise on, and the name of its noise seed (the validation's runs)
     NOISE: ClassVar[Mapping[str, Any]] = {"sensors.noise": True}
     NOISE_SEED: ClassVar[str] = "sensors.seed"
+    # what the validation on drawn plants found wrong with the rig's estimates or intervals: every fit of the
+    # rig says it (its notes, report and estimates.yaml), so that no one takes the intervals at their word
+    CAVEATS: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         missing = [c for c in self.CHANNELS if c not in recording.channels]
