@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 import runpy
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import pytest
@@ -16,6 +16,8 @@ from msgs_bridge.bags.metadata import RUN_METADATA
 from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.bags.writer import BagWriter
 from rig_experiments.experiment import ExperimentSpec, run_experiment
+from rig_experiments.identification.fit import Estimate
+from rig_experiments.identification.identify import Identification
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "identify.py"
@@ -58,6 +60,18 @@ def truth_of(run: Path) -> dict[str, float]:
     metadata = open_bag(run / "bag").run_metadata
     assert metadata is not None
     return metadata["scenario"]["values"]
+
+
+def estimates_around_truth(ident: Identification, truth: Mapping[str, float]) -> dict[str, Estimate]:
+    """The fit's estimates by name, each printed beside its true and starting value (the test log's
+    figures), after checking that every true value lies inside its reported interval."""
+    by_name = {e.name: e for e in ident.result.estimates}
+    for e in by_name.values():
+        print(f"{e.name}: {e.value:.6g} +- {e.half_width:.3g} (true {truth[e.name]:.6g}, start {e.start:.6g})")
+    assert set(by_name) <= set(truth)
+    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
+    assert not outside
+    return by_name
 
 
 def copy_bag(source: Path, target: Path, *, drop: tuple[str, ...] = (), metadata: dict | None = None,

@@ -23,6 +23,7 @@ from tests.rig_experiments.identification_support import (
     SCRIPT,
     cli,
     copy_bag,
+    estimates_around_truth,
     fast_config,
     record_run,
     truth_of,
@@ -60,12 +61,7 @@ def fitted(bags: dict[str, Path]) -> Identification:
 
 def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bags) -> None:
     truth = truth_of(bags["fit"])
-    by_name = {e.name: e for e in fitted.result.estimates}
-    for e in by_name.values():  # the figures, in the test log
-        print(f"{e.name}: {e.value:.5g} +- {e.half_width:.3g} (true {truth[e.name]:.5g}, start {e.start:.5g})")
-    assert set(by_name) <= set(truth)
-    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
-    assert not outside
+    by_name = estimates_around_truth(fitted, truth)
     # the bag pins the valves, the mass, the Coulomb and viscous levels: intervals well inside the draw's ranges
     pinned = {"valves.coefficient_supply": 0.02, "valves.coefficient_exhaust": 0.02, "cylinder.mass": 0.05,
               "lugre.positive.viscous": 0.1, "lugre.positive.coulomb_force": 0.25}  # relative half-widths at most

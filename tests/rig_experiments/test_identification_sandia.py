@@ -20,7 +20,15 @@ from rig_experiments.identification.identify import Identification, identify
 from rig_experiments.identification.report import write_report
 from rig_experiments.identification.sandia import modal_properties
 from tests.helpers import free_domain
-from tests.rig_experiments.identification_support import SCRIPT, cli, copy_bag, fast_config, record_run, truth_of
+from tests.rig_experiments.identification_support import (
+    SCRIPT,
+    cli,
+    copy_bag,
+    estimates_around_truth,
+    fast_config,
+    record_run,
+    truth_of,
+)
 
 pytestmark = pytest.mark.timeout(400)
 
@@ -50,13 +58,9 @@ def fitted(bags: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) -> I
 def test_the_drawn_beam_is_identified_within_the_reported_intervals(fitted: Identification,
                                                                     bags: dict[str, Path]) -> None:
     truth = truth_of(bags["fit"])
-    by_name = {e.name: e for e in fitted.result.estimates}
-    for e in by_name.values():  # the figures, in the test log
-        print(f"{e.name}: {e.value:.6g} +- {e.half_width:.3g} (true {truth[e.name]:.6g}, start {e.start:.6g})")
+    by_name = estimates_around_truth(fitted, truth)
     assert set(by_name) == {"beam.youngs_modulus", "beam.damping_ratio", "hub.inertia", "motor.torque_constant",
                             "tip.mass"}
-    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
-    assert not outside
     assert all(e.identifiable for e in by_name.values())
     # the draw moved E by -2.5 % and the damping by -15 % (seed 3): the intervals exclude the YAML's values
     for name in ("beam.youngs_modulus", "beam.damping_ratio"):

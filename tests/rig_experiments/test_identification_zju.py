@@ -15,7 +15,15 @@ from controller_nodes.reference_params import ReferenceParams
 from plant_nodes.models.zju import load_zju_params
 from rig_experiments.identification.identify import Identification, identify
 from tests.helpers import free_domain
-from tests.rig_experiments.identification_support import SCRIPT, cli, copy_bag, fast_config, record_run, truth_of
+from tests.rig_experiments.identification_support import (
+    SCRIPT,
+    cli,
+    copy_bag,
+    estimates_around_truth,
+    fast_config,
+    record_run,
+    truth_of,
+)
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -51,12 +59,8 @@ def fitted(bag: Path, tmp_path_factory: pytest.TempPathFactory) -> Identificatio
 
 def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bag: Path) -> None:
     truth = truth_of(bag)
-    by_name = {e.name: e for e in fitted.result.estimates}
-    for e in by_name.values():  # the figures, in the test log
-        print(f"{e.name}: {e.value:.5g} +- {e.half_width:.3g} (true {truth[e.name]:.5g}, start {e.start:.5g})")
+    by_name = estimates_around_truth(fitted, truth)
     assert set(by_name) == set(FITTED)
-    outside = [(e.name, e.low, truth[e.name], e.high) for e in by_name.values() if not e.low <= truth[e.name] <= e.high]
-    assert not outside
     assert all(e.identifiable for e in by_name.values())
     # the draw moved the valve's null and the mass away from the YAML; the intervals exclude the start
     for name in ("valve.null_voltage", "load.mass"):
