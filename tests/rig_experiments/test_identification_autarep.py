@@ -20,6 +20,7 @@ from rig_experiments.identification.autarep import AutarepPredictor
 from rig_experiments.identification.config import load_identification_params
 from rig_experiments.identification.data import IdentificationInputError, read_recording
 from rig_experiments.identification.identify import Identification, identify
+from rig_experiments.identification.validation import truth_of as validation_truth
 from tests.helpers import free_domain
 from tests.rig_experiments.identification_support import (
     SCRIPT,
@@ -75,6 +76,16 @@ def test_the_drawn_arm_is_identified_within_the_reported_intervals(fitted: Ident
     # the moving elbow at about its encoder's quantisation, 0.10 mrad (step / sqrt(12))
     assert stats["identified"]["elbow"]["rms"] < 2e-4
     assert stats["identified"]["elbow"]["rms"] <= stats["start"]["elbow"]["rms"]
+
+
+def test_the_validations_truth_is_what_the_plant_ran_with(bag: Path) -> None:
+    """The draw, with the run's own plant overrides of it (the plant applies them last)."""
+    drawn, ran = truth_of(bag), validation_truth(bag)
+    assert set(ran) == set(drawn)
+    for name in drawn:
+        expected = pinned_overrides().get(name, drawn[name])
+        assert ran[name] == expected, name
+    assert drawn["robot.payload"] != 0.0 and ran["robot.payload"] == 0.0
 
 
 def test_every_autarep_fit_says_its_intervals_are_too_narrow(fitted: Identification) -> None:

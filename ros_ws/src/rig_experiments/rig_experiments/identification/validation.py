@@ -49,9 +49,14 @@ class SeedResult:
 
 
 def truth_of(bag: Path) -> dict[str, float]:
-    """The drawn plant of a run (its run metadata's scenario values)."""
+    """The drawn plant of a run: its run metadata's scenario values, each replaced by the run's own plant
+    override of it where it has one (the plant node applies the draw, then the overrides: the autarep
+    validation's payload, drawn but run at 0 kg)."""
     metadata = open_bag(bag_path_of(bag)).run_metadata or {}
-    return dict(metadata.get("scenario", {}).get("values", {}))
+    drawn = dict(metadata.get("scenario", {}).get("values", {}))
+    text = metadata.get("plant_overrides") or ""
+    own = parse_yaml(text, "the run's plant overrides") if text else {}
+    return {name: float(own.get(name, value)) for name, value in drawn.items()}
 
 
 def record(spec: ExperimentSpec) -> Path:
