@@ -21,7 +21,10 @@ intervals (sigma1 44-72 % high), and the fit's optimum costs less than the true 
 window starts, the gain in the still joints' rows: a still joint's reading stays on one count while the
 joint creeps within it on its bristles, an offset the fit matches with friction values that hold it at
 the count's centre. Predicting only the moving joints removed the bias on one seed but left sigma2 and vs
-not identifiable; not adopted (left open).
+not identifiable; not adopted (left open). Ruled out as causes (seed 3): the evaluation limit (converged at
+the same point), a local minimum (the same point from the truth), the model and the command timing (windows
+from the true states meet the truth to 1e-14 mrad), the still joints alone (a dead zone on them kept sigma1
+at 66). Every fit carries this as a caveat (:attr:`CAVEATS`).
 
 The model holds one LuGre set for all five joints (``friction`` in autarep.yaml, Table 1): that set is what
 is fitted, from every joint at once. The excitation checks are the arm's (:meth:`AutarepPredictor.check_excitation`):
