@@ -32,6 +32,10 @@ from rig_experiments.identification.config import IdentificationParams
 Ordered = tuple[tuple[str, str], ...]  # (upper, lower) name suffixes
 
 
+def normal_quantile(confidence: float) -> float:
+    """The half-width of a two-sided ``confidence`` interval of a standard normal variable (1.96 at 95 %)."""
+    return float(norm.ppf(0.5 + confidence / 2.0))
+
 @dataclass(frozen=True)
 class Estimate:
     """One fitted parameter: its start, estimate, interval half-width and what can be said of it."""
@@ -155,7 +159,7 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     cov_z = _covariance(jac)[:p, :p]  # the nuisance velocities' uncertainty is in the parameters' block
     g = shape.jacobian(result.x[:p])
     cov = g @ cov_z @ g.T
-    q = float(norm.ppf(0.5 + params.confidence / 2.0))
+    q = normal_quantile(params.confidence)
     values = shape.values(result.x[:p])
     estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)), units.get(n, ""),
                                bool(result.active_mask[i] != 0)) for i, n in enumerate(shape.names))

@@ -47,6 +47,7 @@ from scipy import signal
 from msgs_bridge.interfaces import RigInterface
 from msgs_bridge.params import load_parameters, param, positive
 from plant_nodes.models.sandia import SandiaModel, SandiaParams, load_sandia_params, matrices_of
+from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, default_config
 from rig_experiments.identification.data import IdentificationInputError, Recording, refuse_if_short
 from rig_experiments.identification.shooting import ShootingPredictor
@@ -305,11 +306,11 @@ def spectral_peaks(recording: Recording, frequencies: list[float], settings: Bea
 def modal_report(ident: Any) -> dict[str, Any]:
     """The derived modal table (start and identified, with the identified one's intervals) and the cross-check."""
     result = ident.result
-    q = _quantile(result.confidence)
+    q = fitting.normal_quantile(result.confidence)
     base = start_overrides(ident.overrides)
     start_values = {e.name: e.start for e in result.estimates}
     start, _ = derived_intervals(base, start_values, None, q)
-    value, half = derived_intervals(base, result.values, getattr(result, "covariance", None), q)
+    value, half = derived_intervals(base, result.values, result.covariance, q)
     n = len(value) // 4
     rows = []
     for k, kind in enumerate(("clamped", "free_hub")):
@@ -341,12 +342,6 @@ def modal_report(ident: Any) -> dict[str, Any]:
     comments = ["# derived modal frequencies (identified, +- " + level + "): "
                 + ", ".join(f"{r['kind']} {r['mode']}: {r['hz']:.4f} +- {r['hz_half_width']:.2g} Hz" for r in rows)]
     return {"json": {"modes": rows, "spectral_peaks": peaks}, "markdown": md, "yaml_comments": comments}
-
-
-def _quantile(confidence: float) -> float:
-    from scipy.stats import norm
-
-    return float(norm.ppf(0.5 + confidence / 2.0))
 
 
 __all__ = ["BeamSettings", "SandiaPredictor", "derived_intervals", "load_beam_settings", "modal_properties",
