@@ -250,7 +250,7 @@ SIGNALLED_RECORDERS = 12
 def test_a_signal_while_the_recorder_searches_the_graph_stops_it_cleanly(tmp_path: Path,
                                                                           stop: signal.Signals) -> None:
     """The recorder searches the graph every millisecond and takes 2 kHz of samples here, so that signals land
-    in cyclonedds calls that run Python from C (msgs_bridge/backends/dds/signals.py). Before the gate, 10 of
+    in cyclonedds calls that run Python from C (msgs_bridge/backends/signals.py). Before the gate, 10 of
     30 such recorders ended with a traceback and exit 1, and with the discovery reads alone held, 5 of 40
     died of SIGSEGV inside a take."""
     env = {**os.environ, "MSGS_BRIDGE_BACKEND": "dds", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",

@@ -78,7 +78,9 @@ BURST = 20_000  # messages: rclpy's executor takes them well after the publisher
 def test_a_recorder_stopped_while_behind_records_what_its_readers_hold(ros2_cyclone: Ros2, tmp_path: Path) -> None:
     """A run stops its recorder once the plant's last samples are acknowledged, that is in the recorder's reader
     queues; a recorder behind (rclpy, a loaded machine) takes them before closing the bag. Here it is stopped
-    as soon as a burst is acknowledged: without the drain it had recorded 3 600-6 800 of 20 000.
+    as soon as a burst is acknowledged: without the drain it had recorded 3 600-6 800 of 20 000. With the drain
+    but a SIGINT raised inside an executor step, one message taken and not yet written was lost (4 runs in 33);
+    the signal is now raised between steps (msgs_bridge/backends/signals.py): 45 runs in 45 kept all.
 
     Under Cyclone DDS only: under Fast DDS the same burst kept 3 634-6 721 with or without the drain (its reader
     queue holds fewer samples than the depth asked), so it cannot show the drain; a run's recorder is seconds
@@ -97,8 +99,25 @@ def test_a_recorder_stopped_while_behind_records_what_its_readers_hold(ros2_cycl
     assert_clean(log)
     run = load_run(bag)
     burst = run.topic("/burst")
-    assert len(burst) == BURST, log[-2000:]
-    np.testing.assert_array_equal(burst.stamp_ns, np.arange(BURST, dtype=np.int64) * 1_000_000)
+    sent = np.arange(BURST, dtype=np.int64) * 1_000_000
+    missing = np.setdiff1d(sent, burst.stamp_ns) // 1_000_000
+    assert len(burst) == BURST, f"messages {missing.tolist()[:20]} of 0..{BURST - 1} missing; {log[-2000:]}"
+    np.testing.assert_array_equal(burst.stamp_ns, sent)
+
+
+SIGNALLED_MESSAGES, SIGNALLED_AT = 2000, 500
+
+
+def test_a_sigint_from_a_callback_loses_no_message_of_the_rclpy_spin(ros2: Ros2) -> None:
+    """The node sends itself SIGINT from one message's callback, before it counts that message, then takes the rest
+    (tests/msgs_bridge/signal_in_callback_child.py). rclpy's executor had taken that message, and a
+    KeyboardInterrupt raised inside the callback lost it; the gate raises it after the step."""
+    child = HERE.parent / "msgs_bridge" / "signal_in_callback_child.py"
+    result = ros2.run(["python", str(child), str(SIGNALLED_MESSAGES), str(SIGNALLED_AT)], timeout=120,
+                      extra_env={"MSGS_BRIDGE_BACKEND": "rclpy"})
+    counts = json.loads(result.stdout.strip().splitlines()[-1])
+    assert counts["at_interrupt"] > SIGNALLED_AT, counts
+    assert counts["counted"] == counts["distinct"] == SIGNALLED_MESSAGES, counts
 
 
 def missing_samples(run: Path, topic: str) -> str:

@@ -9,6 +9,9 @@ so that a node under rclpy ends as it does under the dds backend (tested in ``te
   of its bag would go to an invalid context ("Failed to publish log message to rosout"). Here SIGINT
   raises ``KeyboardInterrupt`` (Python's default) and SIGTERM ``ExternalShutdownException`` in the
   main thread; the node's ``finally`` runs with a valid context and then shuts it down.
+- ``spin`` and ``spin_once`` raise those between two executor steps, never inside one (the gate of
+  :mod:`msgs_bridge.backends.signals`, as under the dds backend): a step takes a message and then
+  runs its callback, and a signal raised in between lost the message.
 - ``spin`` wakes every :data:`SPIN_WAKE_S` so that those Python handlers run even when no message
   arrives (a wait in rcl holds the main thread otherwise, and the signal would only be seen at the
   next message).
@@ -49,6 +52,8 @@ from rclpy.signals import SignalHandlerOptions  # type: ignore[import-not-found]
 from rclpy.time import Time  # type: ignore[import-not-found]
 from rosidl_runtime_py.utilities import get_message  # type: ignore[import-not-found]
 
+from msgs_bridge.backends import signals
+
 # A process that spins in the background while its main thread runs a fixed-step loop hands the GIL
 # between the two threads at most this long after one asks (Python's default, 5 ms, is four
 # control periods of a 1 kHz rig).
@@ -60,7 +65,6 @@ SPIN_WAKE_S = 0.1
 BACKEND = "rclpy"
 SPIN_JOIN_S = 2.0  # at shutdown, how long to wait for a background spin thread to leave rcl
 ok = rclpy.ok
-spin_once = rclpy.spin_once
 _background: list[_BackgroundSpin] = []
 qos_profile_default = QoSProfile(depth=10)
 qos_profile_clock = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -77,6 +81,7 @@ def init(args: list[str] | None = None, *, context: Any = None, domain_id: int |
                else signal_handler_options)
     if threading.current_thread() is threading.main_thread() and signal_handler_options is None:
         signal.signal(signal.SIGTERM, _raise_external_shutdown)
+        signals.install()
 
 
 def _raise_external_shutdown(_signum: int, _frame: Any) -> None:
@@ -89,9 +94,14 @@ def spin(node: RclpyNode, executor: Any = None) -> None:
     executor.add_node(node)
     try:
         while executor.context.ok():
-            executor.spin_once(timeout_sec=SPIN_WAKE_S)
+            signals.delivering(executor.spin_once, timeout_sec=SPIN_WAKE_S)
     finally:
         executor.remove_node(node)
+
+
+def spin_once(node: RclpyNode, *, executor: Any = None, timeout_sec: float | None = None) -> None:
+    """``rclpy.spin_once``; a signal that comes meanwhile is raised once its callback has run."""
+    signals.delivering(rclpy.spin_once, node, executor=executor, timeout_sec=timeout_sec)
 
 
 class _BackgroundSpin:

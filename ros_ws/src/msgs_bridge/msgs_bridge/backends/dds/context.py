@@ -23,8 +23,8 @@ from cyclonedds.topic import Topic
 
 from msgs_bridge.backends.dds.config import cyclone_config
 from msgs_bridge.backends.dds.qos_map import endpoint_qos
-from msgs_bridge.backends.dds.signals import held
 from msgs_bridge.backends.dds.typesupport import idl_struct
+from msgs_bridge.backends.signals import held
 from msgs_bridge.domains import domain_id_from_env, validate_domain_id
 from msgs_bridge.errors import TopicTypeConflict
 from msgs_bridge.messages import check_type, deserialize, message_class, serialize, type_hash
@@ -155,7 +155,7 @@ class Context:
     @staticmethod
     def take_raw(reader: DataReader, limit: int = 256) -> list[tuple[bytes, Any]]:
         """Take up to ``limit`` samples as (XCDR1 bytes, SampleInfo), skipping invalid (dispose) samples."""
-        ret = held(ddspy_take, reader._ref, _ANY_STATE, limit)  # a signal waits until it returns (signals.py)
+        ret = held(ddspy_take, reader._ref, _ANY_STATE, limit)  # a signal waits until it returns (backends/signals.py)
         if isinstance(ret, int):
             raise OSError(f"DDS take on '{reader.topic.name}' failed with code {ret}")
         if not ret:

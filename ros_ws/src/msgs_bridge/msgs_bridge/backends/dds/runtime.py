@@ -15,7 +15,7 @@ import sys
 import threading
 from typing import TYPE_CHECKING, Any
 
-from msgs_bridge.backends.dds import signals
+from msgs_bridge.backends import signals
 from msgs_bridge.backends.dds.context import Context
 from msgs_bridge.ros_args import RosArgs, parse_ros_args
 
@@ -31,6 +31,9 @@ class ExternalShutdownException(Exception):
 # between the two threads at most this long after one asks (Python's default, 5 ms, is four
 # control periods of a 1 kHz rig).
 GIL_SWITCH_INTERVAL_S = 1e-4
+
+# The longest a spinning main thread waits in DDS before Python's signal handlers get to run.
+SPIN_WAKE_S = 0.1
 
 _lock = threading.RLock()
 _context: Context | None = None
@@ -54,7 +57,7 @@ def init(args: list[str] | None = None, *, domain_id: int | None = None,
         _initialised = True
     if threading.current_thread() is threading.main_thread() and signal_handler_options is not False:
         signal.signal(signal.SIGTERM, _on_sigterm)
-        signals.install()  # neither signal raises inside a take (signals.py)
+        signals.install()  # neither signal raises inside a take or a spin's delivery (backends/signals.py)
 
 
 def _on_sigterm(_signum: int, _frame: Any) -> None:
@@ -106,15 +109,18 @@ def try_shutdown() -> None:
 
 
 def spin_once(node: Node, *, timeout_sec: float | None = None) -> None:
+    """Wait up to ``timeout_sec`` and run what is ready; a signal meanwhile is raised after it (backends/signals.py)."""
     if not ok():
         raise ExternalShutdownException()
-    node.spin_some(timeout_sec)
+    signals.delivering(node.spin_some, timeout_sec)
 
 
 def spin(node: Node) -> None:
-    """Run the node's callbacks until shutdown; raise ExternalShutdownException when shut down."""
+    """Run the node's callbacks until shutdown; raise ExternalShutdownException when shut down.
+
+    A signal is raised between two spin steps, never inside one: what a step took, it delivers."""
     while ok():
-        node.spin_some(0.1)
+        signals.delivering(node.spin_some, SPIN_WAKE_S)
     raise ExternalShutdownException()
 
 
