@@ -39,8 +39,8 @@ def record_run(out: Path, rig: str, controller: str, reference: ReferenceParams,
 
 def fast_config(tmp_path: Path, rig: str, max_nfev: int, fitted: Sequence[str] | None = None,
                 bounds: dict[str, tuple[float, float]] | None = None) -> Path:
-    """The tool's config with ``rig``'s fit limited to ``max_nfev`` evaluations and, given ``fitted``, to those
-    parameters (with the config's bounds, or ``bounds``)."""
+    """The tool's config with ``rig``'s fit limited to one run of ``max_nfev`` evaluations and, given ``fitted``, to
+    those parameters (with the config's bounds, or ``bounds``)."""
     document = yaml.safe_load(CONFIG.read_text())
     node = document[f"{rig}_identification"]["ros__parameters"]
     if fitted is not None:
@@ -49,7 +49,7 @@ def fast_config(tmp_path: Path, rig: str, max_nfev: int, fitted: Sequence[str] |
         given.update(bounds or {})
         node["estimate"] = {"names": list(fitted), "low": [given[n][0] for n in fitted],
                             "high": [given[n][1] for n in fitted]}
-    node["least_squares"]["max_nfev"] = max_nfev
+    node["least_squares"].update(max_nfev=max_nfev, continuations=0)
     path = tmp_path / "identification.yaml"
     path.write_text(yaml.safe_dump(document))
     return path

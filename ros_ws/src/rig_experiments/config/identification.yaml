@@ -49,6 +49,7 @@ hust_identification:
     rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
       max_nfev: 60                # residual evaluations at most (each is one simulation of the bag)
+      continuations: 1            # runs more from where a run ended at max_nfev (a fresh trust region)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8
@@ -100,6 +101,7 @@ zju_identification:
     rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
       max_nfev: 60                # residual evaluations at most (each is one simulation of the bag)
+      continuations: 1            # runs more from where a run ended at max_nfev (a fresh trust region)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8
@@ -157,6 +159,7 @@ autarep_identification:
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
       max_nfev: 40                # residual evaluations at most (each is one simulation of the bag, 0.1 s; a
                                   # Jacobian is 21 of them)
+      continuations: 1            # runs more from where a run ended at max_nfev (a fresh trust region)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8
@@ -213,6 +216,7 @@ sandia_identification:
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
       max_nfev: 80                # evaluations at most (each a Jacobian: 14 simulations of the bag); seeds 3 and 8 of
                                   # the validation converge in 19-43, seed 5 ends at the limit (docs/identification.md)
+      continuations: 1            # runs more from where a run ended at max_nfev (a fresh trust region)
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8

@@ -59,7 +59,10 @@ class Excitation:
 class LeastSquares:
     """Options of ``scipy.optimize.least_squares`` (method trf, bounded)."""
 
-    max_nfev: int = param(unit="1", doc="residual evaluations at most", low=1)
+    max_nfev: int = param(unit="1", doc="residual evaluations at most, per run", low=1)
+    continuations: int = param(unit="1", low=0,
+                               doc="runs more, each from where the last ended, while a run ends at max_nfev "
+                                   "(a fresh trust region; 0: none)")
     ftol: float = positive("1", "relative tolerance on the cost")
     xtol: float = positive("1", "relative tolerance on the parameters")
     gtol: float = positive("1", "tolerance on the gradient")

@@ -27,7 +27,7 @@ from scipy import sparse
 from scipy.optimize import least_squares
 from scipy.stats import norm
 
-from rig_experiments.identification.config import IdentificationParams
+from rig_experiments.identification.config import IdentificationParams, LeastSquares
 
 Ordered = tuple[tuple[str, str], ...]  # (upper, lower) name suffixes
 
@@ -72,6 +72,7 @@ class FitResult:
     status: str
     confidence: float
     covariance: np.ndarray | None = field(default=None, repr=False, compare=False)  # of the values, in names order
+    runs: int = 1  # least_squares runs: 1 + the continuations taken (config least_squares.continuations)
 
 
 class Parameterisation:
@@ -142,11 +143,8 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     upper = np.concatenate([shape.upper, problem.nuisance_high])
     x0 = np.clip(x0, lower, upper)
     sparsity = sparse.hstack([sparse.csr_matrix(np.ones((len(problem.signal_of), p))), problem.sparsity]).tocsr()
-    ls = params.least_squares
     r0 = weighted(x0)
-    result = least_squares(weighted, x0, bounds=(lower, upper), method="trf", x_scale="jac", max_nfev=ls.max_nfev,
-                           ftol=ls.ftol, xtol=ls.xtol, gtol=ls.gtol, diff_step=ls.diff_step,
-                           jac_sparsity=sparsity, tr_solver="lsmr")
+    result, runs = _least_squares(weighted, x0, (lower, upper), sparsity, params.least_squares)
     scale, inflation = {}, {}
     rows = np.empty(len(result.fun))
     for i, name in enumerate(signals):
@@ -164,18 +162,37 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)), units.get(n, ""),
                                bool(result.active_mask[i] != 0)) for i, n in enumerate(shape.names))
     return (FitResult(estimates, values, scale, inflation, float(0.5 * r0 @ r0), float(result.cost),
-                      int(result.nfev), str(result.message), params.confidence, cov), result.x[p:])
+                      int(result.nfev), str(result.message), params.confidence, cov, runs), result.x[p:])
+
+
+EVALUATION_LIMIT = 0  # least_squares' status when it stopped at max_nfev
+
+
+def _least_squares(weighted: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
+                   bounds: tuple[np.ndarray, np.ndarray], sparsity: Any, ls: LeastSquares) -> tuple[Any, int]:
+    """``least_squares`` (trf) from ``x0``, run again from where it ended while it ends at ``max_nfev`` (at most
+    ``continuations`` times); the last run's result with the evaluations of all, and the number of runs.
+
+    A run that ends at its limit in a flat valley (sandia seed 5: E, Kt and the tip mass trade) has shrunk its
+    trust region there; a fresh run from its end, with a new Jacobian scaling, went on to converge (30 more)."""
+    result, runs, evaluations = None, 0, 0
+    while runs == 0 or (result.status == EVALUATION_LIMIT and runs <= ls.continuations):
+        start = x0 if result is None else result.x
+        result = least_squares(weighted, start, bounds=bounds, method="trf", x_scale="jac", max_nfev=ls.max_nfev,
+                               ftol=ls.ftol, xtol=ls.xtol, gtol=ls.gtol, diff_step=ls.diff_step,
+                               jac_sparsity=sparsity, tr_solver="lsmr")
+        runs += 1
+        evaluations += result.nfev
+    result.nfev = evaluations
+    return result, runs
 
 
 def fit_nuisance(problem: Problem, values: Mapping[str, float], params: IdentificationParams) -> np.ndarray:
     """The nuisance variables alone for fixed parameter ``values`` (a model's best window starts on a bag)."""
     low, high = problem.nuisance_low, problem.nuisance_high
     x0 = np.clip(problem.nuisance_start, low, high)
-    ls = params.least_squares
-    result = least_squares(lambda v: problem.residuals(dict(values), v), x0, bounds=(low, high), method="trf",
-                           x_scale="jac",
-                           max_nfev=ls.max_nfev, ftol=ls.ftol, xtol=ls.xtol, gtol=ls.gtol,
-                           diff_step=ls.diff_step, jac_sparsity=problem.sparsity, tr_solver="lsmr")
+    result, _runs = _least_squares(lambda v: problem.residuals(dict(values), v), x0, (low, high), problem.sparsity,
+                                   params.least_squares)
     return result.x
 
 
@@ -207,7 +224,8 @@ def autocorrelation(r: np.ndarray, lags: int) -> np.ndarray:
 def summary(result: FitResult) -> dict[str, Any]:
     """The fit as plain data (for JSON)."""
     return {"confidence": result.confidence, "cost_start": result.cost_start, "cost": result.cost,
-            "evaluations": result.nfev, "status": result.status, "residual_scale": result.residual_scale,
+            "evaluations": result.nfev, "runs": result.runs, "status": result.status,
+            "residual_scale": result.residual_scale,
             "interval_inflation_tau": result.inflation,
             "estimates": {e.name: {"start": e.start, "value": e.value, "half_width": e.half_width,
                                    "low": e.low, "high": e.high, "unit": e.unit, "at_bound": e.at_bound,

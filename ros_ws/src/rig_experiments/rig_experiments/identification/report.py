@@ -46,11 +46,12 @@ def write_report(ident: Identification, out: Path, truth: dict[str, float] | Non
 def markdown(ident: Identification, data: dict[str, Any], figures: dict[str, str]) -> str:
     rec, result = ident.recording, ident.result
     level = f"{result.confidence:.0%}"
+    runs = f" in {result.runs} runs of the optimiser" if result.runs > 1 else ""
+    cut = "" if rec.complete else f" **The bag was cut short** ({rec.damage}): its intact samples were used."
     lines = [f"# Identification of {ident.rig} from `{rec.path}`", "",
              f"{rec.duration:.3f} s, {len(rec.t)} samples, windows of {ident.params.window_samples} samples; "
-             f"{result.nfev} simulations of the bag, cost {result.cost_start:.4g} -> {result.cost:.4g} "
-             f"({result.status})." + ("" if rec.complete else f" **The bag was cut short** ({rec.damage}): "
-                                       "its intact samples were used."), "",
+             f"{result.nfev} simulations of the bag{runs}, cost {result.cost_start:.4g} -> {result.cost:.4g} "
+             f"({result.status}).{cut}", "",
              f"| parameter | start | estimate | {level} interval | unit | |", "|---|---|---|---|---|---|"]
     for e in result.estimates:
         flag = "**not identifiable**" if not e.identifiable else ("at a bound" if e.at_bound else "")

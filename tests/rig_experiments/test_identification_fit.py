@@ -1,0 +1,65 @@
+"""rig_experiments.identification.fit on a problem small enough to know its answer: a decay a exp(-b t)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy import sparse
+
+from rig_experiments.identification import fit as fitting
+from rig_experiments.identification.config import Estimate, IdentificationParams, load_identification_params
+
+TRUE = {"a": 2.0, "b": 3.0}
+START = {"a": 0.5, "b": 0.4}
+T = np.linspace(0.0, 2.0, 200)
+SIGMA = 0.01
+
+
+def decay_problem() -> fitting.Problem:
+    measured = TRUE["a"] * np.exp(-TRUE["b"] * T) + SIGMA * np.random.default_rng(1).standard_normal(T.size)
+
+    def residuals(values: dict[str, float], _nuisance: np.ndarray) -> np.ndarray:
+        return (values["a"] * np.exp(-values["b"] * T) - measured) / SIGMA
+
+    none = np.empty(0)
+    return fitting.Problem(residuals, np.zeros(T.size, dtype=int), none, none, none,
+                           sparse.csr_matrix((T.size, 0)), scale_floor=0.0)
+
+
+def decay_params(max_nfev: int, continuations: int) -> IdentificationParams:
+    params = load_identification_params("hust")
+    return replace(params, estimate=Estimate(names=("a", "b"), low=(0.01, 0.01), high=(100.0, 100.0)),
+                   least_squares=replace(params.least_squares, max_nfev=max_nfev, continuations=continuations),
+                   autocorrelation_lag=0)
+
+
+def run_fit(max_nfev: int, continuations: int) -> fitting.FitResult:
+    result, _nuisance = fitting.fit(decay_problem(), START, {}, decay_params(max_nfev, continuations), ("y",))
+    return result
+
+
+def test_a_fit_with_room_converges_in_one_run_onto_the_truth() -> None:
+    result = run_fit(max_nfev=200, continuations=3)
+    assert result.runs == 1 and "termination condition" in result.status
+    for e in result.estimates:
+        assert e.low <= TRUE[e.name] <= e.high, e
+
+
+def test_a_run_that_ends_at_its_limit_is_continued_to_the_same_optimum() -> None:
+    converged = run_fit(max_nfev=200, continuations=0)
+    cut = run_fit(max_nfev=3, continuations=0)
+    assert cut.runs == 1 and "maximum number of function evaluations" in cut.status
+    assert cut.cost > converged.cost * 1.01  # three evaluations are not enough here
+    continued = run_fit(max_nfev=3, continuations=20)
+    assert continued.runs > 1 and "termination condition" in continued.status
+    assert continued.nfev > cut.nfev  # the evaluations of every run are counted
+    for name in TRUE:
+        assert continued.values[name] == pytest.approx(converged.values[name], rel=1e-5)
+
+
+def test_continuations_stop_at_their_number() -> None:
+    result = run_fit(max_nfev=1, continuations=2)
+    assert result.runs == 3 and result.nfev == 3
+    assert "maximum number of function evaluations" in result.status
