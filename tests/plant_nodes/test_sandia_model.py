@@ -212,3 +212,31 @@ def test_truth_has_modes_and_tip(params: SandiaParams) -> None:
     assert truth["tip_deflection"] == pytest.approx(float(model.matrices.tip_shape @ q), rel=1e-12)
     assert truth["voltage"] == 6.0
     assert math.isfinite(model.energy()) and model.energy() > 0.0
+
+
+def test_set_state_continues_a_trajectory_exactly(params: SandiaParams) -> None:
+    """A window re-initialised at a recorded state (identification) goes on as the uninterrupted run did."""
+    a, b = SandiaModel(params), SandiaModel(params)
+    h = params.period
+    for k in range(300):
+        a.step(np.array([slew_volts(k * h)]), h)
+    middle = a.state
+    assert np.all(middle[1:a.size] != 0.0)  # the beam bends and rings: set_state must carry every mode
+    for k in range(300, 500):
+        a.step(np.array([slew_volts(k * h)]), h)
+    for _ in range(50):
+        b.step(np.array([0.0]), h)
+    b.set_state(middle[:b.size])
+    assert_allclose(b.state[:b.size], middle[:b.size], rtol=0, atol=0)
+    assert b.t == pytest.approx(50 * h)  # time goes on from where it was: no reset
+    for k in range(300, 500):
+        b.step(np.array([slew_volts(k * h)]), h)
+    assert_allclose(b.state, a.state, rtol=0, atol=1e-15)
+
+
+def test_set_state_refuses_a_bad_state(params: SandiaParams) -> None:
+    model = SandiaModel(params)
+    with pytest.raises(ValueError, match=f"{model.size} finite values"):
+        model.set_state(np.zeros(model.size - 1))
+    with pytest.raises(ValueError, match=f"{model.size} finite values"):
+        model.set_state(np.full(model.size, math.nan))

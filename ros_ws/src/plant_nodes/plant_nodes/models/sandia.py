@@ -359,11 +359,20 @@ class SandiaModel:
             self._y[:] = 0.0
             self._y[0] = float(x0)
         else:
-            s = np.asarray(state, dtype=float).ravel()
-            if s.size != self._size or not np.all(np.isfinite(s)):
-                raise ValueError(f"state must be {self._size} finite values [th, q.., th', q'..], got {s!r}")
-            self._y[:] = s
+            self.set_state(state)
         self._volts, self._t, self.clamped_steps = 0.0, 0.0, 0
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Put the plant at the mechanical ``state`` [th, q_1..q_n, th', q_1'..q_n'] without a reset.
+
+        For prediction-error identification (:mod:`rig_experiments.identification`): a simulation
+        re-initialised from measurements at the start of each window. Time, the held voltage and the
+        clamp counter go on as they were.
+        """
+        s = np.asarray(state, dtype=float).ravel()
+        if s.size != self._size or not np.all(np.isfinite(s)):
+            raise ValueError(f"state must be {self._size} finite values [th, q.., th', q'..], got {s!r}")
+        self._y[:] = s
 
     def step(self, u: np.ndarray, h: float) -> np.ndarray:
         """Advance by ``h`` [s] with the motor voltage ``u`` = [V] held; returns the applied (clamped) voltage.

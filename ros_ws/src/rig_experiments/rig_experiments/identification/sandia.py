@@ -109,23 +109,6 @@ def start_overrides(overrides: Mapping[str, Any]) -> dict[str, Any]:
     return given
 
 
-class _Model:
-    """SandiaModel with the ``set_state`` of the shooting loop (the mechanical state, voltage held at 0)."""
-
-    def __init__(self, plant: SandiaParams) -> None:
-        self.model = SandiaModel(plant)
-
-    def set_state(self, state: np.ndarray) -> None:
-        self.model.reset(state=state)
-
-    def step(self, u: np.ndarray, h: float) -> np.ndarray:
-        return self.model.step(u, h)
-
-    @property
-    def state(self) -> np.ndarray:
-        return self.model.state
-
-
 class SandiaPredictor(ShootingPredictor):
     """Window-wise predictions of a sandia recording's hub angle, hub velocity and tangential tip acceleration."""
 
@@ -143,7 +126,7 @@ class SandiaPredictor(ShootingPredictor):
         self.n_modes = n
         # the encoder reads the floor of the hub angle on a grid of one count: its mean is the angle - count / 2
         self.count = 2.0 * math.pi / (plant.sensors.encoder_counts * plant.motor.gear_ratio)
-        self._model: _Model | None = None
+        self._model: SandiaModel | None = None
         super().__init__(recording, base, params)
 
     @classmethod
@@ -158,8 +141,8 @@ class SandiaPredictor(ShootingPredictor):
         return load_sandia_params(overrides={**self.start_base, **values, "period": period,
                                              "integrator.max_substep": period / self.params.substeps})
 
-    def new_model(self, plant: SandiaParams) -> _Model:
-        self._model = _Model(plant)
+    def new_model(self, plant: SandiaParams) -> SandiaModel:
+        self._model = SandiaModel(plant)
         return self._model
 
     def unmeasured_node(self, name: str, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, float,
@@ -168,7 +151,7 @@ class SandiaPredictor(ShootingPredictor):
         bound = self.settings.modal_rate_bound if name.endswith("_rate") else self.settings.modal_bound
         return np.zeros(len(self.recording.t)), -bound, bound
 
-    def start_state(self, model: _Model, measured: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+    def start_state(self, model: SandiaModel, measured: np.ndarray, nodes: np.ndarray) -> np.ndarray:
         n = self.n_modes
         theta, rate = float(nodes[0]) + 0.5 * self.count, float(nodes[1])
         return np.concatenate([[theta], nodes[2:2 + n], [rate], nodes[2 + n:2 + 2 * n]])
@@ -176,7 +159,7 @@ class SandiaPredictor(ShootingPredictor):
     def outputs(self, state: np.ndarray) -> tuple[float, ...]:
         assert self._model is not None
         n = self.n_modes
-        tip = self._model.model.tip(state)
+        tip = self._model.tip(state)
         return float(state[0]) - 0.5 * self.count, float(state[n + 1]), float(tip[TIP_SPECIFIC_FORCE])
 
     def initial_velocity(self) -> np.ndarray:
