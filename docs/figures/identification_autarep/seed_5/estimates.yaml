@@ -1,10 +1,11 @@
-# autarep parameters identified from /tmp/arm/valruns/seed_5/fit_run/bag by scripts/identify.py
+# autarep parameters identified from /tmp/tmp7hgws_7o/seed_5/fit_run/bag by scripts/identify.py
 # (95% intervals; a parameter marked 'not identifiable' holds the fit's
 # value, which the bag does not determine).
 # Use: run_experiment.py --plant-overrides "$(cat FILE)"
-friction.sigma0: 2867.943293598183  # +- 114.8 N m/rad
-friction.sigma1: 91.15422014338681  # +- 8.28 N m s/rad
-friction.sigma2: 1.773068340640791  # +- 0.04641 N m s/rad
-friction.coulomb_torque: 6.099786020472294  # +- 0.01659 N m
-friction.static_torque: 7.853664971454007  # +- 0.4028 N m
-friction.stribeck_velocity: 0.03495221704086497  # +- 0.006585 rad/s
+friction.sigma0: 2697.1317585612073  # +- 151.8 N m/rad
+friction.sigma1: 103.38469854925498  # +- 11.3 N m s/rad
+friction.sigma2: 1.7501234770852425  # +- 0.04629 N m s/rad
+friction.coulomb_torque: 6.1082641233282  # +- 0.01645 N m
+friction.static_torque: 8.363826041488386  # +- 0.5801 N m
+friction.stribeck_velocity: 0.02745969707046648  # +- 0.00534 rad/s
+# caveat: the autarep intervals are too narrow: on three drawn arms 4 of the 18 true values lay inside them (sigma1 came out 44-72 % high, the Stribeck velocity up to 24 % low; docs/identification.md 'autarep'); take them as lower bounds on the uncertainty

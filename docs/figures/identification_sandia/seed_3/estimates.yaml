@@ -1,4 +1,4 @@
-# sandia parameters identified from /tmp/h21/val_runs/seed_3/fit_run/bag by scripts/identify.py
+# sandia parameters identified from /tmp/tmpnyao9cz_/seed_3/fit_run/bag by scripts/identify.py
 # (95% intervals; a parameter marked 'not identifiable' holds the fit's
 # value, which the bag does not determine).
 # Use: run_experiment.py --plant-overrides "$(cat FILE)"

@@ -215,8 +215,9 @@ sandia_identification:
     rate_tolerance: 0.02          # 1; the sensor and command rates must match the rig's period within 2 %
     least_squares:                # scipy.optimize.least_squares (trf, bounded)
       max_nfev: 80                # evaluations at most (each a Jacobian: 14 simulations of the bag); seeds 3 and 8 of
-                                  # the validation converge in 19-43, seed 5 ends at the limit (docs/identification.md)
-      continuations: 1            # runs more from where a run ended at max_nfev (a fresh trust region)
+                                  # the validation converge in 19-43, seed 5 ends at the limit
+      continuations: 1            # runs more from where a run ended at max_nfev: seed 5's second run converges in 8
+                                  # (docs/identification.md "sandia")
       ftol: 1.0e-6
       xtol: 1.0e-6
       gtol: 1.0e-8
