@@ -8,4 +8,4 @@ friction.sigma2: 2.0232334200151065  # +- 0.1143 N m s/rad
 friction.coulomb_torque: 7.358932064773835  # +- 0.0323 N m
 friction.static_torque: 9.84779796568127  # +- 0.5831 N m
 friction.stribeck_velocity: 0.034587328778929366  # +- 0.004463 rad/s
-# caveat: the autarep intervals are too narrow: on three drawn arms 4 of the 18 true values lay inside them (sigma1 came out 44-72 % high, the Stribeck velocity up to 24 % low; docs/identification.md 'autarep'); take them as lower bounds on the uncertainty
+# caveat: the autarep intervals are too narrow: on the validation's three drawn arms most true values lay outside them, sigma1 biased high and the Stribeck velocity low (docs/identification.md 'autarep'); take them as lower bounds on the uncertainty

@@ -8,4 +8,4 @@ friction.sigma2: 1.7501234770852425  # +- 0.04629 N m s/rad
 friction.coulomb_torque: 6.1082641233282  # +- 0.01645 N m
 friction.static_torque: 8.363826041488386  # +- 0.5801 N m
 friction.stribeck_velocity: 0.02745969707046648  # +- 0.00534 rad/s
-# caveat: the autarep intervals are too narrow: on three drawn arms 4 of the 18 true values lay inside them (sigma1 came out 44-72 % high, the Stribeck velocity up to 24 % low; docs/identification.md 'autarep'); take them as lower bounds on the uncertainty
+# caveat: the autarep intervals are too narrow: on the validation's three drawn arms most true values lay outside them, sigma1 biased high and the Stribeck velocity low (docs/identification.md 'autarep'); take them as lower bounds on the uncertainty

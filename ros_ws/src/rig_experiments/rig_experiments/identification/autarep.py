@@ -81,9 +81,9 @@ class AutarepPredictor(ShootingPredictor):
     ORDERED = (("static_torque", "coulomb_torque"),)  # Fs >= Fc (Eq. 5)
     # the encoders' only error is their quantisation; the accelerometer (off by default) has the noise
     NOISE: ClassVar[Mapping[str, Any]] = {"sensors.accelerometer.noise": True}
-    CAVEATS = ("the autarep intervals are too narrow: on three drawn arms 4 of the 18 true values lay inside them "
-               "(sigma1 came out 44-72 % high, the Stribeck velocity up to 24 % low; docs/identification.md "
-               "'autarep'); take them as lower bounds on the uncertainty",)
+    CAVEATS = ("the autarep intervals are too narrow: on the validation's three drawn arms most true values lay "
+               "outside them, sigma1 biased high and the Stribeck velocity low (docs/identification.md 'autarep'); "
+               "take them as lower bounds on the uncertainty",)
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         self._steps = starting_params(base).sensors.steps
