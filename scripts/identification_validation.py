@@ -25,8 +25,13 @@ from pathlib import Path
 from msgs_bridge.errors import ParameterError
 from rig_experiments.experiment import ExperimentSpec
 from rig_experiments.identification.config import load_identification_params
-from rig_experiments.identification.identify import UnsupportedRigError, check_supported
-from rig_experiments.identification.validation import known_overrides, summary_markdown, validate_seed
+from rig_experiments.identification.identify import UnsupportedRigError, check_supported, with_command_delay
+from rig_experiments.identification.validation import (
+    VALIDATION_SCENARIOS,
+    known_overrides,
+    summary_markdown,
+    validate_seed,
+)
 from rig_experiments.outputs import output_directory
 
 RUN_EXPERIMENT = Path(__file__).resolve().parent / "run_experiment.py"
@@ -38,11 +43,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=[3, 5, 8])
     parser.add_argument("--out", type=output_directory, required=True, help="reports and summary")
     parser.add_argument("--runs", type=output_directory, default=None, help="keep the recorded runs here")
+    parser.add_argument("--scenario", choices=VALIDATION_SCENARIOS, default="mismatch",
+                        help="the plant scenario drawn per seed: mismatch (the fitted parameters drawn), or rig "
+                             "(that plus what the rig adds: calibration errors, valve dynamics, I/O timing)")
+    parser.add_argument("--config", type=Path, default=None,
+                        help="the identification config (default: rig_experiments' config/identification.yaml)")
+    parser.add_argument("--command-delay-samples", type=int, default=None, metavar="N",
+                        help="the fit's command delay, replacing the config's (1 for the hust rig's I/O timing)")
+    parser.add_argument("--known", default="",
+                        help="YAML mapping of plant parameters the runs pin and the fit is told, beside the "
+                             "config's validation_plant_overrides (a rig's measured valve lag, say)")
     args = parser.parse_args(argv)
     try:
         check_supported(args.rig)
-        params = load_identification_params(args.rig)
-        known = known_overrides(params.validation_plant_overrides)
+        params = with_command_delay(load_identification_params(args.rig, args.config), args.command_delay_samples)
+        known = {**known_overrides(params.validation_plant_overrides),
+                 **(known_overrides(args.known) if args.known else {})}
     except (ParameterError, UnsupportedRigError, LookupError) as exc:
         print(f"identification_validation: {exc}", file=sys.stderr)
         return 2
@@ -54,7 +70,9 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as scratch:
         runs = args.runs or Path(scratch)
         results = [validate_seed(args.rig, seed, args.out / f"seed_{seed}", runs / f"seed_{seed}", spec_of,
-                                 params.experiment, params.validation_experiment, known) for seed in args.seeds]
+                                 params.experiment, params.validation_experiment, known, scenario=args.scenario,
+                                 config=args.config, command_delay_samples=args.command_delay_samples)
+                   for seed in args.seeds]
     text = summary_markdown(results)
     (args.out / "summary.md").write_text(text)
     (args.out / "summary.json").write_text(json.dumps(

@@ -51,6 +51,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                              "config's bounds (e.g. \"{lugre.sigma0: [0.1, 10]}\")")
     parser.add_argument("--config", type=Path, default=None,
                         help="the tool's parameter file (default: rig_experiments' config/identification.yaml)")
+    parser.add_argument("--command-delay-samples", type=int, default=None, metavar="N",
+                        help="samples from a command's stamp to the period it drives, replacing the config's (a "
+                             "rig's I/O timing: 1 for the hust rig profile's USB single-point I/O)")
     parser.add_argument("--validate", type=Path, nargs="*", default=[], metavar="BAG",
                         help="other bags of the same plant, predicted by the starting and the identified model")
     parser.add_argument("--experiment", action="store_true",
@@ -80,7 +83,8 @@ def main(argv: list[str] | None = None) -> int:
                               "--out", f"runs/{args.rig}_identification"]))
             return 0
         ident = identify(args.bag, args.rig, overrides=mapping(args.plant_overrides, "--plant-overrides"),
-                         bounds=mapping(args.bounds, "--bounds"), config=args.config, validation=args.validate)
+                         bounds=mapping(args.bounds, "--bounds"), config=args.config, validation=args.validate,
+                         command_delay_samples=args.command_delay_samples)
     except (ParameterError, IdentificationInputError, BagError, UnsupportedRigError, LookupError) as exc:
         print(f"identify: {exc}", file=sys.stderr)
         return BAD_INPUT

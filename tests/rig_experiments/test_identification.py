@@ -184,6 +184,7 @@ def test_a_bag_too_short_or_without_excitation_is_refused(bags, capsys, tmp_path
     ("--bounds", "{lugre.sigma0: [0.5, 2.0]", "--bounds is not valid YAML"),
     ("--plant-overrides", "{lugre.nosuch: 1.0}", "unknown parameter 'lugre.nosuch'"),
     ("--plant-overrides", "[1, 2]", "--plant-overrides must be a YAML mapping"),
+    ("--command-delay-samples", "-1", "command delay: expected a whole number of samples >= 0, got -1"),
 ])
 def test_a_malformed_override_or_bound_is_refused(bags, capsys, tmp_path: Path, option: str, value: str,
                                                   expected: str) -> None:

@@ -1,4 +1,5 @@
-"""rig_experiments.identification.fit on a problem small enough to know its answer: a decay a exp(-b t)."""
+"""rig_experiments.identification.fit on a problem small enough to know its answer (a decay a exp(-b t)), and the
+fit's options given beside the config."""
 
 from __future__ import annotations
 
@@ -8,8 +9,10 @@ import numpy as np
 import pytest
 from scipy import sparse
 
+from msgs_bridge.errors import ParameterError
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import Estimate, IdentificationParams, load_identification_params
+from rig_experiments.identification.identify import with_command_delay
 
 TRUE = {"a": 2.0, "b": 3.0}
 START = {"a": 0.5, "b": 0.4}
@@ -63,3 +66,12 @@ def test_continuations_stop_at_their_number() -> None:
     result = run_fit(max_nfev=1, continuations=2)
     assert result.runs == 3 and result.nfev == 3
     assert "maximum number of function evaluations" in result.status
+
+
+def test_a_command_delay_given_replaces_the_configs() -> None:
+    params = load_identification_params("hust")
+    assert with_command_delay(params, None) is params
+    assert with_command_delay(params, 1).command_delay_samples == 1
+    for bad in (-1, True, 1.5):
+        with pytest.raises(ParameterError, match="command delay: expected a whole number of samples"):
+            with_command_delay(params, bad)  # type: ignore[arg-type]

@@ -92,6 +92,16 @@ class Identification:
         return "\n".join(lines) + "\n"
 
 
+def with_command_delay(params: IdentificationParams, samples: int | None) -> IdentificationParams:
+    """``params`` with ``command_delay_samples`` replaced (None: as they are); a negative or non-integer count is
+    a ParameterError."""
+    if samples is None:
+        return params
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 0:
+        raise ParameterError(f"command delay: expected a whole number of samples >= 0, got {samples!r}")
+    return replace(params, command_delay_samples=samples)
+
+
 def problem_of(predictor: ShootingPredictor) -> fitting.Problem:
     """The fit's problem of a recording's window predictions (:meth:`.ShootingPredictor.problem`)."""
     return predictor.problem()
@@ -106,10 +116,13 @@ def check_supported(rig: str) -> None:
 
 def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None = None,
              bounds: Mapping[str, Any] | None = None, config: str | Path | None = None,
-             validation: Sequence[str | Path] = ()) -> Identification:
-    """Fit ``rig``'s uncertain parameters to ``bag``; predict ``validation`` bags with the start and the fit."""
+             validation: Sequence[str | Path] = (), command_delay_samples: int | None = None) -> Identification:
+    """Fit ``rig``'s uncertain parameters to ``bag``; predict ``validation`` bags with the start and the fit.
+
+    ``command_delay_samples`` replaces the config's (a rig whose I/O applies a command periods after its
+    sample: the hust rig profile's USB single-point I/O, one)."""
     check_supported(rig)
-    params = load_identification_params(rig, config, bounds)
+    params = with_command_delay(load_identification_params(rig, config, bounds), command_delay_samples)
     overrides = dict(overrides or {})
     predictor_type = PREDICTORS[rig]
     start_params = predictor_type.starting_params(overrides)  # a bad override: ParameterError, before any reading

@@ -23,6 +23,7 @@ from rig_experiments.experiment import ExperimentSpec, run_experiment
 from rig_experiments.identification.identify import PREDICTORS, Identification, identify
 from rig_experiments.identification.report import UNITS, write_report
 
+VALIDATION_SCENARIOS = ("mismatch", "rig")  # plant_nodes/config/scenarios.yaml: the draws a validation can run on
 NOISE_SEED_OFFSET = 1000  # the other run's sensor-noise seed is the draw's seed plus this (a different noise)
 SpecOf = Callable[[Sequence[str], Path], ExperimentSpec]  # run_experiment.py options -> spec
 
@@ -80,20 +81,24 @@ def flow(mapping: dict[str, Any]) -> str:
 
 
 def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, fit_args: Sequence[str],
-                  other_args: Sequence[str], known: dict[str, Any] | None = None) -> SeedResult:
-    """Record (into ``runs``) the identification run and another trajectory on the mismatch draw ``seed``
+                  other_args: Sequence[str], known: dict[str, Any] | None = None, *, scenario: str = "mismatch",
+                  config: str | Path | None = None, command_delay_samples: int | None = None) -> SeedResult:
+    """Record (into ``runs``) the identification run and another trajectory on the ``scenario`` draw ``seed``
     (noise on, the other run with another noise seed; ``known`` plant parameters pinned after the draw),
-    identify from the first (told ``known``), predict the second, and write the report with the truth
-    into ``out``."""
+    identify from the first (told ``known``, with the identification ``config`` and ``command_delay_samples``),
+    predict the second, and write the report with the truth into ``out``."""
+    if scenario not in VALIDATION_SCENARIOS:
+        raise ParameterError(f"validation scenario {scenario!r} is not one of {list(VALIDATION_SCENARIOS)}")
     known = dict(known or {})
     predictor = PREDICTORS[rig]
-    base = ["--scenario", "mismatch", "--scenario-seed", str(seed)]
+    base = ["--scenario", scenario, "--scenario-seed", str(seed)]
     fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", flow({**known, **predictor.NOISE})],
                              runs / "fit_run"))
     other_bag = record(spec_of([*other_args, *base, "--plant-overrides",
                                 flow({**known, **predictor.NOISE, predictor.NOISE_SEED: seed + NOISE_SEED_OFFSET})],
                                runs / "other_run"))
-    ident = identify(fit_bag, rig, overrides=known, validation=[other_bag])
+    ident = identify(fit_bag, rig, overrides=known, config=config, validation=[other_bag],
+                     command_delay_samples=command_delay_samples)
     truth = truth_of(fit_bag)
     write_report(ident, out, truth)
     return SeedResult(seed, ident, truth)
