@@ -122,13 +122,20 @@ class _BackgroundSpin:
             pass
 
     def stop(self) -> None:
-        """Leave the executor's wait at once (its guard condition) and wait for the thread to end."""
+        """Leave the executor's wait at once (its guard condition), wait for the thread to end, and shut the
+        executor down while the context is valid.
+
+        An executor that is never shut down destroys its guard conditions when it is collected: after
+        ``shutdown`` that printed ``Exception ignored in: Executor.__del__ ... InvalidHandle`` at the exit of a
+        node that spun in the background (tests/ros2/test_discovery_matrix.py's probes, 6 runs in 8 on 25 Dec)."""
         self._stopping.set()
         if self._executor.context.ok():
             self._executor.wake()
         if self.thread is not threading.current_thread():
             self.thread.join(SPIN_JOIN_S)
         self._executor.remove_node(self.node)
+        if self._executor.context.ok() and not self.thread.is_alive():
+            self._executor.shutdown(timeout_sec=SPIN_JOIN_S)
 
 
 class Node(RclpyNode):

@@ -174,7 +174,8 @@ def _least_squares(weighted: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
     ``continuations`` times); the last run's result with the evaluations of all, and the number of runs.
 
     A run that ends at its limit in a flat valley (sandia seed 5: E, Kt and the tip mass trade) has shrunk its
-    trust region there; a fresh run from its end, with a new Jacobian scaling, went on to converge (30 more)."""
+    trust region there; a fresh run from its end, with a new Jacobian scaling, converged in 8 more evaluations
+    (docs/identification.md "sandia")."""
     result, runs, evaluations = None, 0, 0
     while runs == 0 or (result.status == EVALUATION_LIMIT and runs <= ls.continuations):
         start = x0 if result is None else result.x
