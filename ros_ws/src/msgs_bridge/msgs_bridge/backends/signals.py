@@ -12,7 +12,7 @@ that the handlers raise:
 - **A spin's delivery.** A spin takes samples from the readers and then runs their callbacks; a
   signal raised in between, or inside a callback, lost what was taken and not yet handled. A recorder
   that was behind when it was stopped lost one message in the middle of its bag (rclpy: 1 in 20 000,
-  3 runs in 20 of ``tests/ros2/test_rclpy_backend.py``'s burst) or the rest of a taken batch (dds).
+  4 runs in 33 of ``tests/ros2/test_rclpy_backend.py``'s burst) or the rest of a taken batch (dds).
 
 :func:`install` (called by ``init`` in the main thread, under either backend) puts a gate in front of
 the process's SIGINT and SIGTERM handlers. :func:`held` runs a C call with the gate closed, and
