@@ -17,7 +17,7 @@ from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.bags.writer import BagWriter
 from rig_experiments.experiment import ExperimentSpec, run_experiment
 from rig_experiments.identification.fit import Estimate
-from rig_experiments.identification.identify import Identification
+from rig_experiments.identification.identify import PREDICTORS, Identification
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "identify.py"
@@ -38,9 +38,11 @@ def record_run(out: Path, rig: str, controller: str, reference: ReferenceParams,
 
 
 def fast_config(tmp_path: Path, rig: str, max_nfev: int, fitted: Sequence[str] | None = None,
-                bounds: dict[str, tuple[float, float]] | None = None) -> Path:
-    """The tool's config with ``rig``'s fit limited to one run of ``max_nfev`` evaluations and, given ``fitted``, to
-    those parameters (with the config's bounds, or ``bounds``)."""
+                bounds: dict[str, tuple[float, float]] | None = None, calibrated: Sequence[str] | None = None,
+                name: str = "identification.yaml") -> Path:
+    """The tool's config (as ``name`` in ``tmp_path``) with ``rig``'s fit limited to one run of ``max_nfev``
+    evaluations and, given ``fitted``, to those parameters (with the config's bounds, or ``bounds``), and given
+    ``calibrated``, the sensor calibration fitted for those channels."""
     document = yaml.safe_load(CONFIG.read_text())
     node = document[f"{rig}_identification"]["ros__parameters"]
     if fitted is not None:
@@ -50,16 +52,22 @@ def fast_config(tmp_path: Path, rig: str, max_nfev: int, fitted: Sequence[str] |
         node["estimate"] = {"names": list(fitted), "low": [given[n][0] for n in fitted],
                             "high": [given[n][1] for n in fitted]}
     node["least_squares"].update(max_nfev=max_nfev, continuations=0)
-    path = tmp_path / "identification.yaml"
+    if calibrated is not None:
+        node["calibration"]["channels"] = list(calibrated)
+    path = tmp_path / name
     path.write_text(yaml.safe_dump(document))
     return path
 
 
-def truth_of(run: Path) -> dict[str, float]:
-    """The drawn plant (run metadata 'scenario'): read by the tests only, never by the estimator."""
+def truth_of(run: Path, rig: str | None = None) -> dict[str, float]:
+    """The drawn plant (run metadata 'scenario') and, with ``rig``, its sensors' calibration errors (from the run's
+    plant parameters): read by the tests only, never by the estimator."""
     metadata = open_bag(run / "bag").run_metadata
     assert metadata is not None
-    return metadata["scenario"]["values"]
+    truth = dict(metadata["scenario"]["values"])
+    if rig is not None:
+        truth.update(PREDICTORS[rig].true_calibration(metadata["plant_parameters"]))
+    return truth
 
 
 def estimates_around_truth(ident: Identification, truth: Mapping[str, float]) -> dict[str, Estimate]:

@@ -6,8 +6,10 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from controller_nodes.reference_params import ReferenceParams
@@ -60,7 +62,7 @@ def fitted(bags: dict[str, Path]) -> Identification:
 
 
 def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bags) -> None:
-    truth = truth_of(bags["fit"])
+    truth = truth_of(bags["fit"], "hust")
     by_name = estimates_around_truth(fitted, truth)
     # the bag pins the valves, the mass, the Coulomb and viscous levels: intervals well inside the draw's ranges
     pinned = {"valves.coefficient_supply": 0.02, "valves.coefficient_exhaust": 0.02, "cylinder.mass": 0.05,
@@ -73,7 +75,7 @@ def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Ide
     supply = by_name["valves.coefficient_supply"]
     assert not supply.low <= supply.start <= supply.high
     for e in by_name.values():  # nothing is silently unidentifiable
-        assert e.identifiable == (e.half_width <= abs(e.value))
+        assert e.identifiable == (e.half_width <= max(abs(e.value), e.resolution))
         assert e.identifiable or any(n.startswith(f"{e.name} is not identifiable") for n in fitted.notes)
 
 
@@ -91,7 +93,10 @@ def test_the_report_and_the_estimates_yaml_that_run_experiment_accepts(fitted: I
     files = write_report(fitted, tmp_path)
     text = files["estimates"].read_text()
     overrides = parse_yaml(text)
-    assert set(overrides) == {e.name for e in fitted.result.estimates}
+    assert set(overrides) == {e.name for e in fitted.result.estimates if not e.signed}
+    assert {e.name for e in fitted.result.estimates if e.signed} == {f"calibration.{c}.{term}" for c in ("p1", "p2")
+                                                                     for term in ("offset", "gain")}
+    assert "# The sensors' calibration errors" in text  # reported, as comments: not plant parameters
     spec = ExperimentSpec(rig="hust", controller="mss", reference=EXPERIMENT, duration=1.0, out=tmp_path / "run",
                           plant_overrides=text)
     validate(spec)  # the plant builds with the estimates (what run_experiment.py --plant-overrides does first)
@@ -102,6 +107,55 @@ def test_the_report_and_the_estimates_yaml_that_run_experiment_accepts(fitted: I
     assert "not identifiable" in files["markdown"].read_text() or all(e.identifiable for e in fitted.result.estimates)
     for kind in ("fit", "validation_1", "estimates_figure"):
         assert files[kind].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---- sensor calibration ----------------------------------------------------------------------------
+COULOMB = ("lugre.positive.coulomb_force", "lugre.negative.coulomb_force")
+CALIBRATED_SENSORS = "{sensors.noise: true, sensors.calibration_error: true, sensors.seed: 3}"
+
+
+@pytest.fixture(scope="module")
+def calibrated_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The identification experiment on the same drawn plant, its sensors with calibration errors (sensor seed 3:
+    p1 and p2 read -5.3 and +6.0 kPa off at the atmosphere, with gain errors of -0.8 and -0.1 %; 5.1 N of force
+    on the piston in all (o1 A1 - o2 A2), as much as either Coulomb level)."""
+    with free_domain():
+        return record_run(tmp_path_factory.mktemp("calibrated") / "run", "hust", "mss_lugre", EXPERIMENT, 2.5,
+                          plant_overrides=CALIBRATED_SENSORS, scenario_seed=SEED)
+
+
+def test_the_pressure_sensors_calibration_is_fitted_and_keeps_friction_true(calibrated_bag: Path,
+                                                                            tmp_path: Path) -> None:
+    truth = truth_of(calibrated_bag, "hust")
+    assert truth["calibration.p1.offset"] < -5e3 < 5e3 < truth["calibration.p2.offset"]  # the draw meant here
+    calibrated = identify(calibrated_bag, "hust", config=fast_config(tmp_path, "hust", 60))
+    plant = {e.name: e for e in calibrated.result.estimates if not e.signed}
+    estimates_around_truth(replace(calibrated, result=replace(calibrated.result, estimates=tuple(plant.values()))),
+                           truth)
+    fitted = calibrated.result.values
+    readings = calibrated.recording
+    for channel in ("p1", "p2"):  # each sensor's error at its mean working pressure, offset and gain together
+        gauge = float(np.mean(readings.channel(channel))) - load_hust_params().pneumatics.atmospheric_pressure
+        error = {source: values[f"calibration.{channel}.offset"] + values[f"calibration.{channel}.gain"] * gauge
+                 for source, values in (("fit", fitted), ("truth", truth))}
+        print(channel, f"error at {gauge:.0f} Pa gauge: fitted {error['fit']:.0f} Pa, true {error['truth']:.0f} Pa")
+        assert abs(error["fit"] - error["truth"]) < 1e3  # a scale: the code of the 12-bit ADC is 1.22 kPa
+    # the same fit told nothing of the sensors: their errors go into the Coulomb levels, with narrow intervals
+    blind = identify(calibrated_bag, "hust", config=fast_config(tmp_path, "hust", 60, calibrated=(), name="blind.yaml"))
+    wrong = [e.name for e in blind.result.estimates if e.name in COULOMB and not e.low <= truth[e.name] <= e.high]
+    assert wrong, [(e.name, e.value, e.half_width, truth[e.name]) for e in blind.result.estimates]
+
+
+@pytest.mark.parametrize(("rig", "channel", "expected"), [
+    ("hust", "velocity", "calibration.channels: hust predicts ['position', 'p1', 'p2'], not 'velocity'"),
+    ("zju", "position", "calibration.channels: zju's 'position' starts every window (a node)"),
+])
+def test_a_calibration_of_a_channel_the_fit_cannot_calibrate_is_refused(bags, capsys, tmp_path: Path, rig: str,
+                                                                         channel: str, expected: str) -> None:
+    """Refused before the bag is read: the zju case is refused on a hust bag, before the bag's rig is checked."""
+    config = fast_config(tmp_path, rig, 3, calibrated=(channel,))
+    code, err = cli(capsys, bags["fit"], "--rig", rig, "--out", tmp_path / "out", "--config", config)
+    assert code == 2 and expected in err, err
 
 
 # ---- bad input -------------------------------------------------------------------------------------

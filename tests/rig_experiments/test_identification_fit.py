@@ -7,12 +7,14 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import yaml
 from scipy import sparse
 
 from msgs_bridge.errors import ParameterError
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import Estimate, IdentificationParams, load_identification_params
 from rig_experiments.identification.identify import with_command_delay
+from tests.rig_experiments.identification_support import CONFIG
 
 TRUE = {"a": 2.0, "b": 3.0}
 START = {"a": 0.5, "b": 0.4}
@@ -75,3 +77,64 @@ def test_a_command_delay_given_replaces_the_configs() -> None:
     for bad in (-1, True, 1.5):
         with pytest.raises(ParameterError, match="command delay: expected a whole number of samples"):
             with_command_delay(params, bad)  # type: ignore[arg-type]
+
+
+OFFSET = -0.3  # a signed term of the decay, a sensor's offset: fitted from 0 (fit.Additive)
+OFFSET_TERM = fitting.Additive(unit=0.1, bound=10.0, resolution=0.05, unit_name="1")
+
+
+def offset_decay_problem(offset: float) -> fitting.Problem:
+    measured = TRUE["a"] * np.exp(-TRUE["b"] * T) + offset + SIGMA * np.random.default_rng(2).standard_normal(T.size)
+
+    def residuals(values: dict[str, float], _nuisance: np.ndarray) -> np.ndarray:
+        return (values["a"] * np.exp(-values["b"] * T) + values["c"] - measured) / SIGMA
+
+    none = np.empty(0)
+    return fitting.Problem(residuals, np.zeros(T.size, dtype=int), none, none, none, sparse.csr_matrix((T.size, 0)))
+
+
+@pytest.mark.parametrize("offset", [OFFSET, 0.0])
+def test_a_signed_term_is_fitted_from_zero_with_its_interval(offset: float) -> None:
+    result, _ = fitting.fit(offset_decay_problem(offset), START, {}, decay_params(200, 0), ("y",),
+                            additive={"c": OFFSET_TERM})
+    by_name = {e.name: e for e in result.estimates}
+    assert [e.name for e in result.estimates] == ["a", "b", "c"]
+    c = by_name["c"]
+    assert c.signed and not by_name["a"].signed and c.start == 0.0 and c.unit == "1"
+    for e in result.estimates:
+        assert e.low <= {**TRUE, "c": offset}[e.name] <= e.high, e
+    assert c.half_width < OFFSET_TERM.resolution  # a term known this well is identifiable, even at 0
+    assert c.identifiable
+
+
+def test_the_parameterisation_of_a_signed_term_is_linear_and_its_jacobian_exact() -> None:
+    shape = fitting.Parameterisation(START, decay_params(10, 0), (), {"c": OFFSET_TERM})
+    z = np.array([0.3, -0.2, -4.0])
+    values = shape.values(z)
+    assert values["c"] == pytest.approx(-0.4) and values["a"] == pytest.approx(START["a"] * np.exp(0.3))
+    assert shape.lower[2] == -OFFSET_TERM.bound and shape.upper[2] == OFFSET_TERM.bound
+    step = 1e-7
+    numeric = np.column_stack([(np.array(list(shape.values(z + step * np.eye(3)[k]).values()))
+                                - np.array(list(values.values()))) / step for k in range(3)])
+    assert np.allclose(shape.jacobian(z), numeric, rtol=1e-5, atol=1e-9)
+
+
+def test_an_interval_wider_than_the_resolution_and_the_value_is_not_identifiable() -> None:
+    term = fitting.Estimate("calibration.p1.offset", 0.0, 300.0, 2500.0, "Pa", False, resolution=2000.0, signed=True)
+    assert not term.identifiable
+    assert replace(term, half_width=1500.0).identifiable  # within the resolution, though above the value
+    assert replace(term, value=3000.0).identifiable  # above the resolution, within the value
+
+
+@pytest.mark.parametrize(("calibration", "expected"), [
+    ({"terms": ["zero"]}, "calibration.terms: expected one or both of ['offset', 'gain'], once each, got ['zero']"),
+    ({"terms": []}, "calibration.terms: expected one or both of"),
+    ({"channels": ["p1", "p1"]}, "calibration.channels lists a channel twice"),
+])
+def test_a_malformed_calibration_section_is_refused(tmp_path, calibration: dict, expected: str) -> None:
+    document = yaml.safe_load(CONFIG.read_text())
+    document["hust_identification"]["ros__parameters"]["calibration"].update(calibration)
+    path = tmp_path / "identification.yaml"
+    path.write_text(yaml.safe_dump(document))
+    with pytest.raises(ParameterError, match=expected.replace("[", r"\[").replace("]", r"\]")):
+        load_identification_params("hust", path)

@@ -63,6 +63,22 @@ hust_identification:
               valves.coefficient_supply, valves.coefficient_exhaust, cylinder.mass]
       low: [0.2, 0.05, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.3, 0.3, 0.5]
       high: [5.0, 20.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 3.0, 3.0, 3.0]
+    # The pressure sensors' calibration errors, fitted with the parameters from 0 (an offset and a gain error each):
+    # the PSE540's class is +-2 % FS, up to +-10 kPa of offset and +-1 % of gain (H), and on a 4.9 cm^2 piston
+    # 10 kPa is 4.9 N, as large as the friction levels. Left out, a rig's offsets go into the Coulomb levels (the
+    # rig scenario's validation: 33-193 % off with narrow intervals; docs/identification.md). A sensor's offset
+    # and gain trade on this experiment (its pressures sweep a narrow band), so the pair is a nuisance that keeps
+    # the friction true, read as the sensor's error at its working pressure (measured, docs/identification.md); with
+    # terms: [offset] alone the gain error goes into the offset and the viscous levels. The position sensor's are
+    # not fitted: an offset does not change the piston's dynamics, and its 0.2 % gain error is below the mass's
+    # interval (A).
+    calibration:
+      channels: [p1, p2]
+      terms: [offset, gain]
+      offset_bound: 40.0          # scales: +-40 kPa, 4x the class's offset (A)
+      gain_bound: 0.05            # 1; 5x the class's gain error (A)
+      offset_resolution: 2.0      # scales: an offset known to 2 kPa is known, whatever its size (A)
+      gain_resolution: 0.005      # 1; 0.5 %, half the class's gain error (A)
 
 zju_identification:
   ros__parameters:
@@ -116,6 +132,13 @@ zju_identification:
               friction.stribeck_velocity, valve.max_area, valve.null_voltage, load.mass]
       low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3, 0.5, 0.95, 0.7]
       high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0, 2.0, 1.05, 1.5]
+    calibration:                  # no sensor calibration fitted (zju's channels are all window-start nodes, not supported yet)
+      channels: []
+      terms: [offset, gain]
+      offset_bound: 40.0
+      gain_bound: 0.05
+      offset_resolution: 2.0
+      gain_resolution: 0.005
 
 autarep_identification:
   ros__parameters:
@@ -172,6 +195,13 @@ autarep_identification:
               friction.stribeck_velocity]
       low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3]
       high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0]
+    calibration:                  # no sensor calibration fitted (the arm's encoders have no calibration error)
+      channels: []
+      terms: [offset, gain]
+      offset_bound: 40.0
+      gain_bound: 0.05
+      offset_resolution: 2.0
+      gain_resolution: 0.005
 
 # The sandia flexible beam (docs/identification.md "sandia"). Source keys as above, plus B = plant_nodes/config/
 # sandia.yaml (its comments). The beam's predictor reads its own scales, bounds and checks from the section
@@ -233,6 +263,13 @@ sandia_identification:
       names: [beam.youngs_modulus, beam.damping_ratio, hub.inertia, motor.torque_constant, tip.mass]
       low: [0.7, 0.1, 0.5, 0.5, 0.01]
       high: [1.4, 10.0, 2.0, 2.0, 5.0]
+    calibration:                  # no sensor calibration fitted (unused by sandia's own predictor)
+      channels: []
+      terms: [offset, gain]
+      offset_bound: 40.0
+      gain_bound: 0.05
+      offset_resolution: 2.0
+      gain_resolution: 0.005
 
 # The beam predictor's own settings (rig_experiments.identification.sandia.BeamSettings).
 sandia_beam_identification:

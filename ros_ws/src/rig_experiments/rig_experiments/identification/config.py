@@ -19,6 +19,7 @@ from msgs_bridge.share import config_file
 PACKAGE = "rig_experiments"
 CONFIG_NAME = "identification.yaml"
 NODE_OF_RIG = "{rig}_identification"
+CALIBRATION_TERMS = ("offset", "gain")  # what a sensor's calibration error is made of (plant_nodes.sensors.analog)
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,28 @@ class Estimate:
 
 
 @dataclass(frozen=True)
+class Calibration:
+    """The sensors whose calibration error is fitted with the parameters: per channel an offset and a gain
+    error, as the emulator's analog sensors draw them (plant_nodes.sensors.analog: reading = ref + (1 + gain)
+    (value - ref) + offset, ref the bottom of the measuring range)."""
+
+    channels: tuple[str, ...] = param(doc="predicted channels whose calibration is fitted (none: [])")
+    terms: tuple[str, ...] = param(doc="what is fitted per channel: offset, gain (its gain error), or both")
+    offset_bound: float = positive("1", "bound of a fitted offset, in the channel's scales")
+    gain_bound: float = positive("1", "bound of a fitted gain error (0.05 = 5 %)")
+    offset_resolution: float = positive("1", "an offset whose interval half-width is below this many scales is "
+                                             "identifiable, however small its value")
+    gain_resolution: float = positive("1", "a gain error whose half-width is below this is identifiable")
+
+    def __post_init__(self) -> None:
+        if len(set(self.channels)) != len(self.channels):
+            raise ParameterError(f"calibration.channels lists a channel twice: {list(self.channels)}")
+        if not self.terms or len(set(self.terms)) != len(self.terms) or not set(self.terms) <= set(CALIBRATION_TERMS):
+            raise ParameterError(f"calibration.terms: expected one or both of {list(CALIBRATION_TERMS)}, once each, "
+                                 f"got {list(self.terms)}")
+
+
+@dataclass(frozen=True)
 class IdentificationParams:
     """Node ``<rig>_identification`` of ``config/identification.yaml``."""
 
@@ -114,6 +137,7 @@ class IdentificationParams:
                                   low_exclusive=True, high=0.5)
     least_squares: LeastSquares
     estimate: Estimate
+    calibration: Calibration
 
 
 def check_bound(name: str, low: Any, high: Any) -> None:

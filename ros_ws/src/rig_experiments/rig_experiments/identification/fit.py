@@ -4,6 +4,8 @@ Parameters are fitted as ``z = log(theta / theta_start)`` (positive, and of one 
 upper one of an ordered pair (the rig's :attr:`~.shooting.ShootingPredictor.ORDERED` name suffixes,
 e.g. hust's ``static_force`` over its direction's ``coulomb_force``) when both are fitted: it is
 fitted as the excess ``upper - lower = excess_start exp(z)``, so upper >= lower holds for every trial.
+A signed term that starts at zero (a sensor's calibration offset or gain error, :class:`Additive`) is
+fitted as ``value = unit z`` within its bounds instead.
 The residual is the predicted minus the measured signal over its scale
 (:class:`~rig_experiments.identification.config.Scales`).
 
@@ -46,10 +48,14 @@ class Estimate:
     half_width: float
     unit: str
     at_bound: bool
+    # an interval this narrow counts as determined even when the value is smaller (a term that may be 0:
+    # a sensor's offset known to 2 kPa is known, whether it is 5 or 0.5 kPa); 0 for the positive parameters
+    resolution: float = 0.0
+    signed: bool = False  # a term fitted from zero (:class:`Additive`), not a positive parameter about its start
 
     @property
     def identifiable(self) -> bool:
-        return bool(math.isfinite(self.half_width) and self.half_width <= abs(self.value))
+        return bool(math.isfinite(self.half_width) and self.half_width <= max(abs(self.value), self.resolution))
 
     @property
     def low(self) -> float:
@@ -75,33 +81,54 @@ class FitResult:
     runs: int = 1  # least_squares runs: 1 + the continuations taken (config least_squares.continuations)
 
 
-class Parameterisation:
-    """Between the fitted z and the physical parameter values (see the module's docstring)."""
+@dataclass(frozen=True)
+class Additive:
+    """A signed term fitted from zero, ``value = unit z`` with ``|z| <= bound``: a sensor's calibration offset
+    (unit: the channel's scale) or gain error (unit 1). ``resolution`` is :attr:`Estimate.resolution`."""
 
-    def __init__(self, start: Mapping[str, float], params: IdentificationParams, ordered: Ordered = ()) -> None:
-        self.names = params.estimate.names
-        self.start = {n: float(start[n]) for n in self.names}
-        self.lower_of = {n: n[: -len(up)] + low for n in self.names for up, low in ordered
-                         if n.endswith(up) and n[: -len(up)] + low in self.names}
+    unit: float
+    bound: float
+    resolution: float
+    unit_name: str
+
+
+class Parameterisation:
+    """Between the fitted z and the physical parameter values (see the module's docstring): the estimated
+    plant parameters, then the ``additive`` terms."""
+
+    def __init__(self, start: Mapping[str, float], params: IdentificationParams, ordered: Ordered = (),
+                 additive: Mapping[str, Additive] | None = None) -> None:
+        self.additive = dict(additive or {})
+        positive = params.estimate.names
+        self.names = (*positive, *self.additive)
+        self.start = {**{n: float(start[n]) for n in positive}, **{n: 0.0 for n in self.additive}}
+        self.lower_of = {n: n[: -len(up)] + low for n in positive for up, low in ordered
+                         if n.endswith(up) and n[: -len(up)] + low in positive}
         self.excess = set(self.lower_of)
-        self.lower = np.log(np.asarray(params.estimate.low))
-        self.upper = np.log(np.asarray(params.estimate.high))
+        bounds = [a.bound for a in self.additive.values()]
+        self.lower = np.concatenate([np.log(np.asarray(params.estimate.low)), -np.asarray(bounds, dtype=float)])
+        self.upper = np.concatenate([np.log(np.asarray(params.estimate.high)), np.asarray(bounds, dtype=float)])
 
     def base(self, name: str) -> float:
         """What exp(z) multiplies: the start, or the start's static excess."""
         return self.start[name] - self.start[self.lower_of[name]] if name in self.excess else self.start[name]
 
+    def _plain(self, z: np.ndarray) -> dict[str, float]:
+        """Each name's own term: base exp(z) (positive), unit z (additive)."""
+        return {n: self.additive[n].unit * zi if n in self.additive else self.base(n) * math.exp(zi)
+                for n, zi in zip(self.names, z, strict=True)}
+
     def values(self, z: np.ndarray) -> dict[str, float]:
-        plain = {n: self.base(n) * math.exp(zi) for n, zi in zip(self.names, z, strict=True)}
+        plain = self._plain(z)
         return {n: plain[n] + plain[self.lower_of[n]] if n in self.excess else plain[n] for n in self.names}
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         """d values / d z (rows: the names, columns: z)."""
-        plain = np.array([self.base(n) * math.exp(zi) for n, zi in zip(self.names, z, strict=True)])
-        g = np.diag(plain)
+        plain = self._plain(z)
+        g = np.diag([self.additive[n].unit if n in self.additive else plain[n] for n in self.names])
         for n in self.excess:
             i, j = self.names.index(n), self.names.index(self.lower_of[n])
-            g[i, j] = plain[j]
+            g[i, j] = plain[self.lower_of[n]]
         return g
 
 
@@ -129,10 +156,11 @@ class Problem:
 
 
 def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], params: IdentificationParams,
-        signals: tuple[str, ...], ordered: Ordered = ()) -> tuple[FitResult, np.ndarray]:
-    """Fit ``params.estimate.names`` from ``start`` with the problem's nuisance variables, the ``ordered``
-    pairs kept in order; the result and the fitted nuisance."""
-    shape = Parameterisation(start, params, ordered)
+        signals: tuple[str, ...], ordered: Ordered = (),
+        additive: Mapping[str, Additive] | None = None) -> tuple[FitResult, np.ndarray]:
+    """Fit ``params.estimate.names`` from ``start`` and the ``additive`` terms from zero with the problem's
+    nuisance variables, the ``ordered`` pairs kept in order; the result and the fitted nuisance."""
+    shape = Parameterisation(start, params, ordered, additive)
     p = len(shape.names)
 
     def weighted(theta: np.ndarray) -> np.ndarray:
@@ -159,8 +187,11 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     cov = g @ cov_z @ g.T
     q = normal_quantile(params.confidence)
     values = shape.values(result.x[:p])
-    estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)), units.get(n, ""),
-                               bool(result.active_mask[i] != 0)) for i, n in enumerate(shape.names))
+    estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)),
+                               shape.additive[n].unit_name if n in shape.additive else units.get(n, ""),
+                               bool(result.active_mask[i] != 0),
+                               shape.additive[n].resolution if n in shape.additive else 0.0, n in shape.additive)
+                      for i, n in enumerate(shape.names))
     return (FitResult(estimates, values, scale, inflation, float(0.5 * r0 @ r0), float(result.cost),
                       int(result.nfev), str(result.message), params.confidence, cov, runs), result.x[p:])
 
@@ -230,4 +261,5 @@ def summary(result: FitResult) -> dict[str, Any]:
             "interval_inflation_tau": result.inflation,
             "estimates": {e.name: {"start": e.start, "value": e.value, "half_width": e.half_width,
                                    "low": e.low, "high": e.high, "unit": e.unit, "at_bound": e.at_bound,
-                                   "identifiable": e.identifiable} for e in result.estimates}}
+                                   "identifiable": e.identifiable, "signed": e.signed,
+                                   "resolution": e.resolution} for e in result.estimates}}

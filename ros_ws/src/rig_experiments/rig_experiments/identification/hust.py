@@ -5,17 +5,23 @@ every window.
 At the start of each window the model is put at the measured x, p1, p2, a window-start velocity v0
 (no sensor measures it: it is fitted with the parameters, one per window, starting from the
 Savitzky-Golay derivative of the position) and the bristle deflection at its steady state for v0.
+
+The pressure sensors are gauge sensors (plant_nodes.sensors.hust): a calibration error reads true at the
+atmosphere, the reference of their 0-1 MPa gauge range.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
+from msgs_bridge.params import from_mapping
 from plant_nodes.models import lugre
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
+from plant_nodes.sensors.hust import HustSensors
 from rig_experiments.identification.shooting import ShootingPredictor
 
 CHANNELS = ("position", "p1", "p2")  # the sensors predicted, in the recording's order
@@ -38,6 +44,26 @@ class HustPredictor(ShootingPredictor):
     @classmethod
     def starting_params(cls, overrides: Mapping[str, Any]) -> HustParams:
         return starting_params(overrides)
+
+    @cached_property
+    def _start(self) -> HustParams:
+        return starting_params(self.base)
+
+    def calibration_reference(self, channel: str) -> float:
+        """The bottom of the channel's range: 0 m, and the atmosphere (0 Pa gauge) for p1 and p2."""
+        sensors, patm = self._start.sensors, self._start.pneumatics.atmospheric_pressure
+        if channel == "position":
+            return float(sensors.position.range_low)
+        return float(patm + sensors.pressure.range_low)
+
+    @classmethod
+    def true_calibration(cls, plant_parameters: Mapping[str, Any]) -> dict[str, float]:
+        """The calibration terms the emulator drew for a run's sensors (its run metadata's ``plant_parameters``):
+        what a validation compares the fitted ``calibration.*`` terms with (0 with calibration errors off)."""
+        plant = from_mapping(HustParams, plant_parameters)
+        bank = HustSensors(plant.sensors, plant.pneumatics.atmospheric_pressure)._bank
+        return {**{f"calibration.{c}.offset": float(bank.offset[i]) for i, c in enumerate(CHANNELS)},
+                **{f"calibration.{c}.gain": float(bank.gain_error[i]) for i, c in enumerate(CHANNELS)}}
 
     def plant_params(self, values: Mapping[str, float]) -> HustParams:
         period = self.recording.period

@@ -86,7 +86,14 @@ class Identification:
                  "# Use: run_experiment.py --plant-overrides \"$(cat FILE)\""]
         for e in self.result.estimates:
             tag = "" if e.identifiable else ", NOT IDENTIFIABLE from this bag"
-            lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{tag}")
+            if not e.signed:
+                lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{tag}")
+        calibration = [e for e in self.result.estimates if e.signed]
+        if calibration:
+            lines.append("# The sensors' calibration errors fitted with them (not plant parameters: a sensor reads "
+                         "ref + (1 + gain) (value - ref) + offset; recalibrate, or correct the readings):")
+            lines += [f"#   {e.name}: {e.value:.6g} +- {e.half_width:.3g} {e.unit}"
+                      + ("" if e.identifiable else ", NOT IDENTIFIABLE from this bag") for e in calibration]
         lines += [f"# caveat: {c}" for c in PREDICTORS[self.rig].CAVEATS]
         lines += self.extras.get("yaml_comments", [])
         return "\n".join(lines) + "\n"
@@ -125,6 +132,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     params = with_command_delay(load_identification_params(rig, config, bounds), command_delay_samples)
     overrides = dict(overrides or {})
     predictor_type = PREDICTORS[rig]
+    predictor_type.check_calibration(params)  # a config the rig cannot fit: before any reading
     start_params = predictor_type.starting_params(overrides)  # a bad override: ParameterError, before any reading
     flat = flatten(start_params)
     unknown = [n for n in params.estimate.names if n not in flat]
@@ -142,7 +150,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     start = {n: float(flat[n]) for n in params.estimate.names}
     units = {name: unit for name, _, unit, _ in describe(type(start_params))}
     result, fitted_starts = fitting.fit(problem_of(predictor), start, units, params, predictor.signals,
-                                        predictor.ORDERED)
+                                        predictor.ORDERED, predictor.calibration_terms())
     predictions = []
     for rec in (recording, *validations):
         p = predictor if rec is recording else predictor_type(rec, overrides, params)

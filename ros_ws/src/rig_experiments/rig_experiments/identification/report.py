@@ -120,9 +120,42 @@ def _signals_figure(plt: Any, pair: list[Prediction], path: Path, title: str) ->
 
 
 def _estimates_figure(plt: Any, ident: Identification, path: Path, truth: dict[str, float]) -> None:
-    """Each estimate over its start, with its interval; not identifiable ones in grey; true values as x."""
-    estimates = ident.result.estimates
-    fig, ax = plt.subplots(figsize=(8, 0.35 * len(estimates) + 1.2))
+    """Each estimate over its start, with its interval; not identifiable ones in grey; true values as x; the
+    calibration terms (fitted from 0) in a panel of their own, offsets in kPa or mm and gain errors in %."""
+    estimates = [e for e in ident.result.estimates if not e.signed]
+    signed = [e for e in ident.result.estimates if e.signed]
+    rows = [len(estimates), len(signed)] if signed else [len(estimates)]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(8, 0.35 * sum(rows) + 1.2 * len(rows)), squeeze=False,
+                             gridspec_kw={"height_ratios": [r + 2 for r in rows]})
+    ax = axes[0, 0]
+    _ratio_panel(ax, estimates, truth)
+    ax.set_xlabel(f"estimate / start, {ident.result.confidence:.0%} interval (grey: not identifiable)")
+    if signed:
+        _signed_panel(axes[1, 0], signed, truth)
+    fig.tight_layout()
+    fig.savefig(path, dpi=FIGURE_DPI)
+    plt.close(fig)
+
+
+def _signed_scale(e: fitting.Estimate) -> float:
+    """Display factor of a calibration term: % for a gain, kPa or mm for an offset."""
+    return 100.0 if e.unit == "1" else {"Pa": 1e-3, "m": 1e3}.get(e.unit, 1.0)
+
+
+def _signed_panel(ax: Any, estimates: list[fitting.Estimate], truth: dict[str, float]) -> None:
+    for j, e in enumerate(estimates):
+        k = _signed_scale(e)
+        ax.errorbar(e.value * k, j, xerr=e.half_width * k, fmt="o", color="C0" if e.identifiable else "0.6",
+                    capsize=3)
+        if e.name in truth:
+            ax.plot(truth[e.name] * k, j, "rx")
+    ax.axvline(0.0, color="k", lw=0.6)
+    ax.set_yticks(range(len(estimates)), [e.name + ("" if e.identifiable else " (n.i.)") for e in estimates],
+                  fontsize=7)
+    ax.set_xlabel("sensor calibration: offsets in kPa (pressures) or mm, gain errors in %")
+
+
+def _ratio_panel(ax: Any, estimates: list[fitting.Estimate], truth: dict[str, float]) -> None:
     for j, e in enumerate(estimates):
         ratio, half = e.value / e.start, e.half_width / e.start
         colour = "C0" if e.identifiable else "0.6"
@@ -134,7 +167,3 @@ def _estimates_figure(plt: Any, ident: Identification, path: Path, truth: dict[s
     ax.set_yticks(range(len(estimates)), labels, fontsize=7)
     ax.set_xlim(0.0, 2.5)
     ax.legend(fontsize=7, loc="lower right")
-    ax.set_xlabel(f"estimate / start, {ident.result.confidence:.0%} interval (grey: not identifiable)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=FIGURE_DPI)
-    plt.close(fig)

@@ -16,6 +16,13 @@ node as its offset from the reading in scales (bounded by ``node_bound``): fitte
 pressure nodes' size would make the optimiser's step tolerance (relative to the whole vector) stop it
 before the parameters settle. The other start entries are the readings.
 
+Sensor calibration (the config's ``calibration.channels``): a channel's offset o and gain error g, fitted
+with the parameters, map the model's value y to what the sensor reads, ``ref + (1 + g) (y - ref) + o``
+(ref: the bottom of its measuring range, :meth:`ShootingPredictor.calibration_reference`), the way the
+emulator's analog sensors draw a calibration error. A window then starts from the readings mapped back
+through the inverse, and its predictions are mapped forward before they meet the readings, so the
+residual stays in the sensor's own units and the model's state stays physical.
+
 A rig supplies a :class:`ShootingPredictor` subclass: the channels it predicts, the scale of each
 (:class:`~rig_experiments.identification.config.Scales`), its node variables, which parameters must
 stay ordered, how its model is built from parameter values and how a window starts.
@@ -37,6 +44,8 @@ from plant_nodes.errors import PlantDivergedError
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams
 from rig_experiments.identification.data import Recording, check_excitation, filtered_velocity
+
+CALIBRATION_PREFIX = "calibration."  # the fitted sensor calibration terms: calibration.<channel>.offset / .gain
 
 
 class ShootingPredictor(ABC):
@@ -71,7 +80,73 @@ class ShootingPredictor(ABC):
         # the window of each predicted sample (sample k is predicted by the window that starts before it)
         self.window_of = (np.arange(1, n) - 1) // params.window_samples
         self.measured_nodes = tuple(i for i, name in enumerate(self.NODES) if name in self.CHANNELS)
+        self.check_calibration(params)
         self.node_guess = self._node_guess(None)  # the readings (unmeasured nodes: for the starting values)
+
+    @classmethod
+    def check_calibration(cls, params: IdentificationParams) -> None:
+        """ParameterError for a calibrated channel this rig does not predict, or one that is a window-start node
+        (its node residual is taken against the raw reading: not supported)."""
+        for channel in params.calibration.channels:
+            if channel not in cls.CHANNELS:
+                raise ParameterError(f"calibration.channels: {cls.RIG} predicts {list(cls.CHANNELS)}, not "
+                                     f"'{channel}'")
+            if channel in cls.NODES:
+                raise ParameterError(f"calibration.channels: {cls.RIG}'s '{channel}' starts every window (a node), "
+                                     "and its calibration cannot be fitted yet")
+
+    def calibration_reference(self, channel: str) -> float:
+        """The value where ``channel``'s gain error reads true (the bottom of its measuring range, in the
+        channel's unit); a rig that calibrates a channel says it."""
+        raise ParameterError(f"{self.RIG} predictor: no calibration reference for the channel '{channel}'")
+
+    @classmethod
+    def true_calibration(cls, plant_parameters: Mapping[str, Any]) -> dict[str, float]:
+        """The calibration terms a run's sensors had, from its run metadata's ``plant_parameters`` (for the
+        validation on the emulator, which knows them); none for a rig that calibrates no channel."""
+        return {}
+
+    def calibration_terms(self) -> dict[str, fitting.Additive]:
+        """The fitted calibration terms, ``calibration.<channel>.offset`` and ``.gain``, with their units and bounds."""
+        c = self.params.calibration
+        terms = {}
+        for channel in c.channels:
+            scale = self.scale_of(channel)
+            if "offset" in c.terms:
+                terms[f"{CALIBRATION_PREFIX}{channel}.offset"] = fitting.Additive(
+                    scale, c.offset_bound, c.offset_resolution * scale, self.channel_unit(channel))
+            if "gain" in c.terms:
+                terms[f"{CALIBRATION_PREFIX}{channel}.gain"] = fitting.Additive(1.0, c.gain_bound, c.gain_resolution,
+                                                                                "1")
+        return terms
+
+    def channel_unit(self, channel: str) -> str:
+        """The SI unit of a predicted channel, from its scale's field (m, m/s, Pa)."""
+        return {"position": "m", "velocity": "m/s", "pressure": "Pa"}[self.SCALE_OF[channel]]
+
+    def split(self, values: Mapping[str, float]) -> tuple[dict[str, float], np.ndarray, np.ndarray]:
+        """(the plant parameters of ``values``, the offsets and the gain errors per ``CHANNELS`` entry: 0 where
+        the channel is not calibrated or ``values`` has no term for it)."""
+        plant = {k: v for k, v in values.items() if not k.startswith(CALIBRATION_PREFIX)}
+        offsets, gains = np.zeros(len(self.CHANNELS)), np.zeros(len(self.CHANNELS))
+        for i, channel in enumerate(self.CHANNELS):
+            offsets[i] = values.get(f"{CALIBRATION_PREFIX}{channel}.offset", 0.0)
+            gains[i] = values.get(f"{CALIBRATION_PREFIX}{channel}.gain", 0.0)
+        return plant, offsets, gains
+
+    def _references(self) -> np.ndarray:
+        return np.array([self.calibration_reference(c) if c in self.params.calibration.channels else 0.0
+                         for c in self.CHANNELS])
+
+    def true_values(self, readings: np.ndarray, offsets: np.ndarray, gains: np.ndarray) -> np.ndarray:
+        """Sensor ``readings`` (rows of ``CHANNELS``) mapped back through the calibration: what the model is."""
+        ref = self._references()
+        return ref + (readings - ref - offsets) / (1.0 + gains)
+
+    def as_read(self, values: np.ndarray, offsets: np.ndarray, gains: np.ndarray) -> np.ndarray:
+        """Model ``values`` (rows of ``CHANNELS``) as the calibrated sensors read them."""
+        ref = self._references()
+        return ref + (1.0 + gains) * (values - ref) + offsets
 
     @classmethod
     @abstractmethod
@@ -216,9 +291,11 @@ class ShootingPredictor(ABC):
         start, the last of which is the next window's start. A step that diverges leaves the model at its
         last good state, which the rest of the window then predicts."""
         nodes = np.asarray(nodes, dtype=float).reshape(self.windows, len(self.NODES))
-        model = self.new_model(self.plant_params(values))
+        plant, offsets, gains = self.split(values)
+        calibrated = bool(self.params.calibration.channels)
+        model = self.new_model(self.plant_params(plant))
         rec, h = self.recording, self.recording.period
-        y = self.measured
+        y = self.true_values(self.measured, offsets, gains) if calibrated else self.measured
         out = y.copy()
         window = self.params.window_samples
         for j, k0 in enumerate(self.starts):
@@ -231,4 +308,8 @@ class ShootingPredictor(ABC):
                 except PlantDivergedError:
                     pass
                 out[k + 1] = self.outputs(state)
+        if not calibrated:
+            return out
+        out = self.as_read(out, offsets, gains)
+        out[0] = self.measured[0]  # the start is the reading itself, not its round trip through the calibration
         return out

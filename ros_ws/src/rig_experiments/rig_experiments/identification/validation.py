@@ -49,15 +49,19 @@ class SeedResult:
         return out
 
 
-def truth_of(bag: Path) -> dict[str, float]:
+def truth_of(bag: Path, rig: str | None = None) -> dict[str, float]:
     """The drawn plant of a run: its run metadata's scenario values, each replaced by the run's own plant
     override of it where it has one (the plant node applies the draw, then the overrides: the autarep
-    validation's payload, drawn but run at 0 kg)."""
+    validation's payload, drawn but run at 0 kg); with ``rig``, also the calibration errors its sensors
+    were drawn (the rig predictor's ``true_calibration`` of the run's plant parameters)."""
     metadata = open_bag(bag_path_of(bag)).run_metadata or {}
     drawn = dict(metadata.get("scenario", {}).get("values", {}))
     text = metadata.get("plant_overrides") or ""
     own = parse_yaml(text, "the run's plant overrides") if text else {}
-    return {name: float(own.get(name, value)) for name, value in drawn.items()}
+    truth = {name: float(own.get(name, value)) for name, value in drawn.items()}
+    if rig is not None and "plant_parameters" in metadata:
+        truth.update(PREDICTORS[rig].true_calibration(metadata["plant_parameters"]))
+    return truth
 
 
 def record(spec: ExperimentSpec) -> Path:
@@ -92,16 +96,30 @@ def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, f
     known = dict(known or {})
     predictor = PREDICTORS[rig]
     base = ["--scenario", scenario, "--scenario-seed", str(seed)]
-    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides", flow({**known, **predictor.NOISE})],
-                             runs / "fit_run"))
+    fit_sensors, other_sensors = sensor_seeds(rig, seed, scenario)
+    fit_bag = record(spec_of([*fit_args, *base, "--plant-overrides",
+                              flow({**known, **predictor.NOISE, **fit_sensors})], runs / "fit_run"))
     other_bag = record(spec_of([*other_args, *base, "--plant-overrides",
-                                flow({**known, **predictor.NOISE, predictor.NOISE_SEED: seed + NOISE_SEED_OFFSET})],
-                               runs / "other_run"))
+                                flow({**known, **predictor.NOISE, **other_sensors})], runs / "other_run"))
     ident = identify(fit_bag, rig, overrides=known, config=config, validation=[other_bag],
                      command_delay_samples=command_delay_samples)
-    truth = truth_of(fit_bag)
+    truth = truth_of(fit_bag, rig)
     write_report(ident, out, truth)
     return SeedResult(seed, ident, truth)
+
+
+def sensor_seeds(rig: str, seed: int, scenario: str) -> tuple[dict[str, int], dict[str, int]]:
+    """The plant overrides of the sensors' seed in the fit run and the other run of draw ``seed``.
+
+    ``mismatch``: the fit run keeps the YAML's seed, the other run has another (another noise). ``rig``: the
+    rig scenario draws a rig, its sensors' calibration errors included, and the emulator seeds a sensor set's
+    calibration and noise together; a rig's sensors keep their calibration from run to run, so both runs of
+    a draw have its sensors, seeded by the draw's seed (their noise sequence repeats; the trajectories differ).
+    """
+    name = PREDICTORS[rig].NOISE_SEED
+    if scenario == "rig":
+        return {name: seed}, {name: seed}
+    return {}, {name: seed + NOISE_SEED_OFFSET}
 
 
 def summary_markdown(results: Sequence[SeedResult]) -> str:
