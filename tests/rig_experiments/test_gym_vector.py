@@ -25,6 +25,8 @@ ZJU_FAULT = {"sensors.position_fault_step": 0.002, "sensors.position_fault_start
 
 
 ARM_TORQUES = (np.array([60.0, 15.0]), 50.0)  # two_link: about the torques holding the arm up, +/- 50 N m
+# press: blanking from the start of each stroke, so that the short episodes see its pulse (it starts at 0.3 s)
+PRESS_BLANKING = {"excitation.blanking.start_phase": 0.0}
 
 
 def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
@@ -41,7 +43,8 @@ def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
 
 @pytest.mark.parametrize(("rig", "seed", "overrides", "plant"), [
     ("hust", 7, MISMATCH, {}), ("hust", [3, 1, 4, 1], NOMINAL, {}), ("zju", 7, MISMATCH, ZJU_FAULT),
-    ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {})])
+    ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {}),
+    ("press", 7, MISMATCH, PRESS_BLANKING), ("press", [3, 1, 4, 1], NOMINAL, {})])
 def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], overrides: dict[str, object],
                                               plant: dict[str, object]) -> None:
     vector = RigVectorEnv(rig, N_ENVS, overrides=overrides, plant_overrides=plant)
@@ -96,6 +99,18 @@ def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None
     _obs, reward, terminated, _truncated, info = env.step(np.full((3, 2), 2.5))
     assert reward[1] == 0.0 and info["_seed"].tolist() == [False, True, False]  # reset on the next step
     assert env.batch.diverged.size == 0
+
+
+def test_make_vec_builds_the_press_vector_env() -> None:
+    env = gymnasium.make_vec("servo_rigs/press-v0", num_envs=2).unwrapped
+    assert isinstance(env, RigVectorEnv) and env.rig_name == "press"
+    single = RigEnv("press", plant_overrides=PRESS_BLANKING)
+    assert env.action_space.shape == (2, 1) and env.observation_space.shape == (2, *single.observation_space.shape)
+    env = RigVectorEnv("press", 2, plant_overrides=PRESS_BLANKING)
+    env.reset(seed=0)
+    _obs, _reward, _terminated, _truncated, info = env.step(np.zeros((2, 1)))
+    assert list(info["truth"]) == list(single.rig.truth())  # all of PressModel.truth's signals
+    assert (info["truth"]["blanking_force"] > 0.0).all()  # PRESS_BLANKING: the pulse from the first period
 
 
 @pytest.mark.parametrize(("build", "match"), [

@@ -50,6 +50,7 @@ NOISE_OVERRIDES = ("sensors.noise", "sensors.calibration_error")  # sensor_noise
 SENSOR_SEED = "sensors.seed"
 VECTOR_ENTRY_POINTS = {rig: "rig_experiments.gym_vector:make_vector_env"
                        for rig in ("hust", "zju", "two_link")}  # the rigs with a batch form
+VECTOR_ENTRY_POINTS["press"] = "rig_experiments.gym_vector:make_vector_env"  # press's batch form (issue 20 item 2)
 
 
 @dataclass(frozen=True)

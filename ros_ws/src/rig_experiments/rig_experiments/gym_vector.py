@@ -41,6 +41,9 @@ from plant_nodes.io_timing import IoTimingParams, load_io_timing
 from plant_nodes.models import hust_batch, two_link_batch, zju_batch
 from plant_nodes.models.batch import check_batch_size
 from plant_nodes.models.hust import load_hust_params
+from plant_nodes.models.press import load_press_params
+from plant_nodes.models.press_batch import TRUTH_NAMES as PRESS_TRUTH_NAMES
+from plant_nodes.models.press_batch import PressBatch, PressBatchSensors
 from plant_nodes.models.two_link import load_two_link_params
 from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
@@ -88,6 +91,19 @@ BATCH_FORMS = {
                           lambda ps: two_link_batch.TwoLinkBatchEncoders([p.encoders for p in ps]),
                           lambda bank, i, p: bank.reset_plant(i, p.encoders), two_link_batch.TRUTH_NAMES, False),
 }
+
+
+# ---- press (issue 20 item 2): its batch form, in a block of its own -----------------------------
+def _press_form() -> BatchForm:
+    """The press's form: its sensors (two accelerometers and the force reference, no gauge) made from each
+    plant's ``sensors`` group; ``info["truth"]`` holds all of PressModel.truth's signals."""
+    return BatchForm(load_press_params, PressBatch, lambda ps: PressBatchSensors([p.sensors for p in ps]),
+                     lambda bank, i, p: bank.reset_plant(i, p.sensors), PRESS_TRUTH_NAMES, False)
+
+
+BATCH_FORMS["press"] = _press_form()
+# ---- end of press ---------------------------------------------------------------------------------
+
 BATCH_RIGS = tuple(BATCH_FORMS)
 
 
