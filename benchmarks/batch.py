@@ -21,8 +21,13 @@ With ``--rigs`` including two_link: TwoLinkModel + JointEncoders against TwoLink
 TwoLinkBatchEncoders and its ``vector`` N (mismatch draws, RK4 with one sub-step a 1 ms period), the law
 tau = g0 + kp (r - q) per joint about the starting point (a stiff spring; the benchmark's law).
 
+With ``--rigs`` including press: PressModel + PressSensors against PressBatch + PressBatchSensors and its
+``vector`` N (mismatch draws, sensor seed i, the YAML's accelerometer and reference noise on, blanking
+strokes included), the law f = -g m8 a_upper on the upper-beam accelerometer (an acceleration feedback
+adding a fraction g of the frame's mass; the benchmark's law, not the paper's FxLMS).
+
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
-        [--rigs hust,zju,two_link]
+        [--rigs hust,zju,two_link,press]
 """
 
 from __future__ import annotations
@@ -42,6 +47,8 @@ from machine import machine_description, write_figures
 
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.models.press import PressModel, PressParams, load_press_params
+from plant_nodes.models.press_batch import PressBatch, PressBatchSensors
 from plant_nodes.models.two_link import TwoLinkModel, TwoLinkParams, load_two_link_params
 from plant_nodes.models.two_link_batch import TwoLinkBatch, TwoLinkBatchEncoders
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
@@ -49,6 +56,7 @@ from plant_nodes.models.zju_batch import ZjuBatch, ZjuBatchSensors
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from plant_nodes.sensors.encoders import JointEncoders
 from plant_nodes.sensors.hust import HustSensors
+from plant_nodes.sensors.press import make_sensors as make_press_sensors
 from plant_nodes.sensors.zju import make_sensors as make_zju_sensors
 from rig_experiments.gym_env import RigEnv
 from rig_experiments.gym_vector import RigVectorEnv
@@ -291,6 +299,65 @@ def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     return out
 
 
+# ---- press (issue 20 item 2) ----------------------------------------------------------------------
+PRESS_MASS_RATIO = 0.5  # g of f = -g m8 a_upper: the actuator adds half the frame's mass (the benchmark's law)
+
+
+def press_plant_params(n: int) -> list[PressParams]:
+    """n presses: press i drawn by the press mismatch scenario under seed i, sensor seed i (noise as the YAML)."""
+    return [load_press_params(overrides={**draw_choice("press", ScenarioChoice("mismatch", i, 1.0)).overrides,
+                                         "sensors.seed": i}) for i in range(n)]
+
+
+def press_gain(params: PressParams) -> float:
+    """The law's gain [N per m/s^2]: PRESS_MASS_RATIO of the press's frame mass."""
+    return PRESS_MASS_RATIO * params.mass.frame
+
+
+def press_single_loop(params: PressParams, n: int) -> float:
+    """Seconds for n periods of one press and its sensors with the acceleration feedback."""
+    model, sensors = PressModel(params), make_press_sensors(params)
+    gain, h = press_gain(params), params.period
+    u = np.empty(1)
+    start = time.perf_counter()
+    for _ in range(n):
+        u[0] = -gain * sensors.sample(model.truth())["acc_upper"]
+        model.step(u, h)
+    return time.perf_counter() - start
+
+
+def press_batch_loop(params: list[PressParams], n: int) -> float:
+    """Seconds for n periods of the press batch and its sensors with the acceleration feedback as array code."""
+    batch, sensors = PressBatch(params), PressBatchSensors([p.sensors for p in params])
+    gain = np.array([[press_gain(p)] for p in params])
+    h = params[0].period
+    start = time.perf_counter()
+    for _ in range(n):
+        batch.step(-gain * sensors.sample(batch.truth_array())[:, 0:1], h)
+    if batch.diverged.size:
+        raise RuntimeError(f"presses {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def measure_press(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
+    """The press single loop, batches and vector environments, alternated round by round, best round kept."""
+    plants = press_plant_params(max(sizes))
+    period = plants[0].period
+    n = round(seconds / period)
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: press_single_loop(plants[0], m))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: press_batch_loop(plants[:s], m))
+    gain = press_gain(load_press_params())  # the nominal frame mass: the mismatch scenario does not draw it
+    # observation [acc_upper, acc_lower, excitation_force, reference...]
+    add_vector_cases(cases, "press", sizes, lambda observation: -gain * observation[:, 0:1])
+    best = best_rounds(cases, rounds, n)
+    out: dict[str, object] = {"rig": "press", "method": "exact", "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+# ---- end of press ---------------------------------------------------------------------------------
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="rig time per loop (s)")
@@ -298,7 +365,8 @@ def main() -> int:
     parser.add_argument("--sizes", default="1,10,100,300", help="comma-separated batch sizes")
     parser.add_argument("--sync-size", type=int, default=10, help="SyncVectorEnv size for comparison (0: none)")
     parser.add_argument("--methods", default="rk4,dopri5", help="comma-separated integrator methods")
-    parser.add_argument("--rigs", default="hust,zju,two_link", help="comma-separated rigs, of hust, zju, two_link")
+    parser.add_argument("--rigs", default="hust,zju,two_link", help="comma-separated rigs, of hust, zju, two_link, "
+                                                                    "press")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
     try:
@@ -308,8 +376,8 @@ def main() -> int:
     if any(s < 1 for s in sizes) or args.seconds <= 0.0 or args.rounds < 1 or args.sync_size < 0:
         parser.error("--sizes must be >= 1, --seconds > 0, --rounds >= 1, --sync-size >= 0")
     rigs = args.rigs.split(",")
-    if not set(rigs) <= {"hust", "zju", "two_link"}:
-        parser.error(f"--rigs must name hust, zju or two_link, got {args.rigs!r}")
+    if not set(rigs) <= {"hust", "zju", "two_link", "press"}:
+        parser.error(f"--rigs must name hust, zju, two_link or press, got {args.rigs!r}")
     machine = machine_description()
     results = []
     runs = [(lambda m=method: measure(m, args.seconds, args.rounds, sizes, args.sync_size))
@@ -318,6 +386,8 @@ def main() -> int:
         runs.append(lambda: measure_zju(args.seconds, args.rounds, sizes))
     if "two_link" in rigs:
         runs.append(lambda: measure_arm(args.seconds, args.rounds, sizes))
+    if "press" in rigs:
+        runs.append(lambda: measure_press(args.seconds, args.rounds, sizes))
     for run in runs:
         result = run()
         results.append(result)
