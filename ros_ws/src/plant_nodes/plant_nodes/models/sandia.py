@@ -340,7 +340,7 @@ class SandiaModel:
         omega_max = float(np.sqrt(np.max(np.linalg.eigvals(self._minv @ self._k).real)))
         self._substep = min(params.integrator.max_substep, params.integrator.max_phase / omega_max)
         self.clamped_steps = 0
-        self._volts = 0.0
+        self._held = np.zeros(1)  # the amplifier's held voltage; an array, so that a batch can make it its row
         self._t = 0.0
         self.reset()
 
@@ -360,7 +360,7 @@ class SandiaModel:
             self._y[0] = float(x0)
         else:
             self.set_state(state)
-        self._volts, self._t, self.clamped_steps = 0.0, 0.0, 0
+        self._held[0], self._t, self.clamped_steps = 0.0, 0.0, 0
 
     def set_state(self, state: np.ndarray) -> None:
         """Put the plant at the mechanical ``state`` [th, q_1..q_n, th', q_1'..q_n'] without a reset.
@@ -396,7 +396,7 @@ class SandiaModel:
             self._y[:] = before
             raise PlantDivergedError(f"sandia plant diverged at t = {self._t:.6f} s: state {bad!r}, "
                                      f"voltage {applied!r} V")
-        self._volts = applied
+        self._held[0] = applied
         self._t += h
         return np.array([applied])
 
@@ -405,7 +405,7 @@ class SandiaModel:
         """Copy of [th [rad], q_1..q_n [m], th' [rad/s], q' [m/s], V_held [V]]."""
         out = np.empty(self._size + 1)
         out[:-1] = self._y
-        out[-1] = self._volts
+        out[-1] = self._held[0]
         return out
 
     @property
@@ -429,7 +429,7 @@ class SandiaModel:
         (tangential, radial) and the specific force along the accelerometer's axes.
         """
         y = np.ascontiguousarray(state[:self._size], dtype=float)
-        volts = float(state[self._size]) if len(state) > self._size else self._volts
+        volts = float(state[self._size]) if len(state) > self._size else float(self._held[0])
         _rhs(y, volts, self._sc, self._w, self._minv, self._mt, self._k, self._c, self._d, self._kg, self._bl,
              self._dy)
         mm = self.matrices
@@ -438,7 +438,7 @@ class SandiaModel:
 
     def _tip_now(self) -> np.ndarray:
         """:meth:`tip` of the current state, without copies (for truth and the sensors)."""
-        _rhs(self._y, self._volts, self._sc, self._w, self._minv, self._mt, self._k, self._c, self._d, self._kg,
+        _rhs(self._y, self._held[0], self._sc, self._w, self._minv, self._mt, self._k, self._c, self._d, self._kg,
              self._bl, self._dy)
         mm = self.matrices
         _tip(self._y, self._dy, mm.tip_shape, mm.tip_slope, self.params.beam.length, self._g, self._tip_out)
@@ -458,10 +458,11 @@ class SandiaModel:
     def truth(self) -> dict[str, float]:
         """True signals (SI units): hub, tip, modes, motor and energy (see the module docstring)."""
         y, n, p = self._y, self.n_modes, self.params
+        volts = float(self._held[0])
         tip = self._tip_now()
         thd = float(y[n + 1])
         current = 0.0 if p.motor.open_circuit else (
-            (self._volts - p.motor.back_emf_constant * p.motor.gear_ratio * thd) / p.motor.resistance)
+            (volts - p.motor.back_emf_constant * p.motor.gear_ratio * thd) / p.motor.resistance)
         out = {"hub_angle": float(y[0]), "hub_velocity": thd, "hub_acceleration": float(self._dy[n + 1]),
                "tip_deflection": float(tip[0]), "tip_deflection_rate": float(tip[1]),
                "tip_slope": float(tip[3]), "tip_accel_tangential": float(tip[4]),
@@ -471,5 +472,5 @@ class SandiaModel:
             out[f"q{i + 1}"] = float(y[1 + i])
             out[f"q{i + 1}_rate"] = float(y[n + 2 + i])
         out.update({"motor_current": current, "hub_torque": p.motor.gear_ratio * p.motor.torque_constant * current,
-                    "voltage": self._volts})
+                    "voltage": volts})
         return out

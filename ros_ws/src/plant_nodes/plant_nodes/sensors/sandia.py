@@ -46,6 +46,18 @@ class SandiaSensorParams:
         self.accel_radial.validate("accel_radial")
 
 
+def encoder_step(params: SandiaSensorParams, gear_ratio: float) -> float:
+    """The encoder's grid at the hub [rad]: 2 pi / (counts Ng)."""
+    return 2.0 * math.pi / (params.encoder_counts * gear_ratio)
+
+
+def analog_bank(params: SandiaSensorParams, rng: np.random.Generator) -> AnalogSensors:
+    """The analog channels [tachometer, accel_tangential, accel_radial], calibration errors drawn from ``rng``
+    (which then draws their noise); shared with the batch (:mod:`plant_nodes.models.sandia_batch`)."""
+    return AnalogSensors((params.tachometer, params.accel_tangential, params.accel_radial),
+                         calibration_error=params.calibration_error, noise=params.noise, rng=rng)
+
+
 class TipKinematics(Protocol):
     """What the sensors need of the model: the tip signals of a state (``SandiaModel.tip``)."""
 
@@ -65,11 +77,9 @@ class SandiaSensors:
         """Sensors of ``model`` (gear ``gear_ratio``); ``rng`` defaults to ``default_rng(params.seed)``."""
         self.params = params
         self.model = model
-        self.angle_step = 2.0 * math.pi / (params.encoder_counts * gear_ratio)
+        self.angle_step = encoder_step(params, gear_ratio)
         self._rng = np.random.default_rng(params.seed) if rng is None else rng
-        self._bank = AnalogSensors((params.tachometer, params.accel_tangential, params.accel_radial),
-                                   calibration_error=params.calibration_error, noise=params.noise,
-                                   rng=self._rng)
+        self._bank = analog_bank(params, self._rng)
         self._velocity_index = model.n_modes + 1
         self._values = np.empty(3)
 
