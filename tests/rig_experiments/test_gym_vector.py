@@ -29,7 +29,8 @@ ARM_TORQUES = (np.array([60.0, 15.0]), 50.0)  # two_link: about the torques hold
 
 def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
     """Valve voltages (steps, envs, channels) moving the piston both ways, some beyond the command's range
-    (clamped by the guard); for the arm, torques swinging it within its joints' travel."""
+    (clamped by the guard; sandia: motor voltages, the same); for the arm, torques swinging it within its
+    joints' travel."""
     rng = np.random.default_rng(11)
     shape = (n_steps, *env.action_space.shape)
     if env.rig_name == "two_link":
@@ -41,7 +42,8 @@ def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
 
 @pytest.mark.parametrize(("rig", "seed", "overrides", "plant"), [
     ("hust", 7, MISMATCH, {}), ("hust", [3, 1, 4, 1], NOMINAL, {}), ("zju", 7, MISMATCH, ZJU_FAULT),
-    ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {})])
+    ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {}),
+    ("sandia", 7, MISMATCH, {}), ("sandia", [3, 1, 4, 1], NOMINAL, {})])
 def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], overrides: dict[str, object],
                                               plant: dict[str, object]) -> None:
     vector = RigVectorEnv(rig, N_ENVS, overrides=overrides, plant_overrides=plant)
@@ -76,6 +78,10 @@ def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None
     assert isinstance(vector.unwrapped, RigVectorEnv)
     zju = gymnasium.make_vec("servo_rigs/zju-v0", num_envs=2).unwrapped
     assert isinstance(zju, RigVectorEnv) and zju.rig_name == "zju" and zju.action_space.shape == (2, 1)
+    sandia = gymnasium.make_vec("servo_rigs/sandia-v0", num_envs=2).unwrapped
+    assert isinstance(sandia, RigVectorEnv) and sandia.action_space.shape == (2, 1)
+    _obs, info = sandia.reset(seed=0)
+    assert list(info["truth"]) == list(RigEnv("sandia").reset(seed=0)[1]["truth"])  # all of RigEnv's truth
     env = vector.unwrapped
     env.reset(seed=0)
     bad = env._plant(1)  # a far too long RK4 sub-step on a tiny chamber: plant 1 diverges
@@ -101,7 +107,7 @@ def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None
 @pytest.mark.parametrize(("build", "match"), [
     (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
     (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
-    (lambda: RigVectorEnv("sandia", 2), "rig 'sandia' has no batch form"),
+    (lambda: RigVectorEnv("autarep", 2), "rig 'autarep' has no batch form"),
     (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
 ])
 def test_bad_vector_environments_are_named(build: object, match: str) -> None:

@@ -2,7 +2,8 @@
 
 :class:`RigVectorEnv` is N copies of :class:`~rig_experiments.gym_env.RigEnv` stepped together: the
 plants are one batch of the rig (:class:`~plant_nodes.models.hust_batch.HustBatch`,
-:class:`~plant_nodes.models.zju_batch.ZjuBatch`) and their sensors one batch of its sensors, the command
+:class:`~plant_nodes.models.zju_batch.ZjuBatch`, :class:`~plant_nodes.models.two_link_batch.TwoLinkBatch`,
+:class:`~plant_nodes.models.sandia_batch.SandiaBatch`) and their sensors one batch of its sensors, the command
 path (range check, clamp, DAC) and the reward are array code over the sub-environments.
 Sub-environment i gives what ``RigEnv`` gives with the same seeds and actions, bit for bit
 (tests/rig_experiments/test_gym_vector.py): seeds as ``gymnasium.vector.SyncVectorEnv`` hands them
@@ -15,11 +16,12 @@ episode ended resets it (its action is ignored, reward 0, neither terminated nor
 difference from ``RigEnv``, where a diverged plant raises PlantDivergedError: here the diverged
 sub-environment's episode terminates (``info["diverged"]`` marks it) and the others go on.
 
-Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust and zju), with the
-ideal I/O timing (the command of sample k applies at t_k for one whole period, as the paper's
-simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
+Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust, zju, two_link and
+sandia), with the ideal I/O timing (the command of sample k applies at t_k for one whole period, as the
+paper's simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
 holds the batch's truth signals (:data:`~plant_nodes.models.zju_batch.TRUTH_NAMES` for zju: not the
-chamber temperatures and the spool, which RigEnv's info also has).
+chamber temperatures and the spool, which RigEnv's info also has; for sandia all of RigEnv's, named by the
+batch, as they depend on the number of modes).
 """
 
 from __future__ import annotations
@@ -38,9 +40,10 @@ from gymnasium.vector.utils import batch_space
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
-from plant_nodes.models import hust_batch, two_link_batch, zju_batch
+from plant_nodes.models import hust_batch, sandia_batch, two_link_batch, zju_batch
 from plant_nodes.models.batch import check_batch_size
 from plant_nodes.models.hust import load_hust_params
+from plant_nodes.models.sandia import load_sandia_params
 from plant_nodes.models.two_link import load_two_link_params
 from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
@@ -66,7 +69,7 @@ class BatchForm:
     batch: type
     sensors: Callable[[list[Any]], Any]
     reset_sensors: Callable[[Any, int, Any], None]
-    truth_names: tuple[str, ...]
+    truth_names: tuple[str, ...] | None  # None: the batch's own ``truth_names`` (sandia's: its mode count's)
     timed_sensors: bool  # the sensors take each plant's sample time (a scripted fault), as Rig.sample gives it
 
 
@@ -87,6 +90,10 @@ BATCH_FORMS = {
     "two_link": BatchForm(load_two_link_params, two_link_batch.TwoLinkBatch,
                           lambda ps: two_link_batch.TwoLinkBatchEncoders([p.encoders for p in ps]),
                           lambda bank, i, p: bank.reset_plant(i, p.encoders), two_link_batch.TRUTH_NAMES, False),
+    "sandia": BatchForm(load_sandia_params, sandia_batch.SandiaBatch,
+                        lambda ps: sandia_batch.SandiaBatchSensors([p.sensors for p in ps],
+                                                                   [p.motor.gear_ratio for p in ps]),
+                        lambda bank, i, p: bank.reset_plant(i, p.sensors, p.motor.gear_ratio), None, False),
 }
 BATCH_RIGS = tuple(BATCH_FORMS)
 
@@ -149,6 +156,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         base = [self._plant(0)] * self.num_envs
         self.batch = self._form.batch(base)
         self.sensors = self._form.sensors(base)
+        names = self._form.truth_names
+        self._truth_names: tuple[str, ...] = names if names is not None else self.batch.truth_names
 
     # -- the plants -------------------------------------------------------------------------------
     def _plant(self, seed: int) -> Any:
@@ -293,7 +302,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         """RigEnv's info as arrays over the sub-environments; ``seed`` (with its ``_seed`` mask) where one reset."""
         info: dict[str, Any] = {"t": self._time_s(),
                                 "k": self._k.copy(), "command": self._command.copy(),
-                                "truth": {name: truth[:, j] for j, name in enumerate(self._form.truth_names)},
+                                "truth": {name: truth[:, j] for j, name in enumerate(self._truth_names)},
                                 "diverged": diverged, "clamped": self._clamped.copy()}
         if reset.any():
             info["seed"], info["_seed"] = drawn, reset.copy()
