@@ -21,8 +21,13 @@ With ``--rigs`` including two_link: TwoLinkModel + JointEncoders against TwoLink
 TwoLinkBatchEncoders and its ``vector`` N (mismatch draws, RK4 with one sub-step a 1 ms period), the law
 tau = g0 + kp (r - q) per joint about the starting point (a stiff spring; the benchmark's law).
 
+With ``--rigs`` including sandia: SandiaModel + SandiaSensors against SandiaBatch + SandiaBatchSensors and
+its ``vector`` N (mismatch draws, sensor seed i, noise on; RK4 with 4 sub-steps a 1 ms period, three
+modes), a PD law on the hub's encoder and tachometer readings, u = kp (r - th) - kd th', slewing the hub
+to config/gym_env.yaml's sandia step (2.356 rad; clamped at the amplifier's +/-10 V at first).
+
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
-        [--rigs hust,zju,two_link]
+        [--rigs hust,zju,two_link,sandia]
 """
 
 from __future__ import annotations
@@ -42,6 +47,8 @@ from machine import machine_description, write_figures
 
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
+from plant_nodes.models.sandia import SandiaModel, SandiaParams, load_sandia_params
+from plant_nodes.models.sandia_batch import SandiaBatch, SandiaBatchSensors
 from plant_nodes.models.two_link import TwoLinkModel, TwoLinkParams, load_two_link_params
 from plant_nodes.models.two_link_batch import TwoLinkBatch, TwoLinkBatchEncoders
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
@@ -49,6 +56,7 @@ from plant_nodes.models.zju_batch import ZjuBatch, ZjuBatchSensors
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from plant_nodes.sensors.encoders import JointEncoders
 from plant_nodes.sensors.hust import HustSensors
+from plant_nodes.sensors.sandia import make_sensors as make_sandia_sensors
 from plant_nodes.sensors.zju import make_sensors as make_zju_sensors
 from rig_experiments.gym_env import RigEnv
 from rig_experiments.gym_vector import RigVectorEnv
@@ -62,6 +70,9 @@ SINE = (0.15, 0.1, 0.5)  # offset (m), amplitude (m), frequency (Hz): config/gym
 ZJU_KP, ZJU_NULL = 50.0, 5.0  # V/m, V: 0.1 m of error moves the zju valve 5 V off its null (the benchmark's law)
 ZJU_SINE = (0.0, 0.1, 0.5)  # the same sine about the zju cylinder's mid-stroke (x = 0)
 ARM_KP, ARM_HOLD = 500.0, (60.0, 15.0)  # N m/rad and N m: the arm's spring law about its start, and a bias
+HUB_KP, HUB_KD = 10.0, 2.0  # V/rad, V s/rad: sandia's PD on the hub (the benchmark's law; not a paper controller)
+HUB_TARGET = 2.356  # rad: config/gym_env.yaml's sandia step (the paper's slew)
+RIGS = ("hust", "zju", "two_link", "sandia")
 
 
 def plant_params(n: int, method: str) -> list[HustParams]:
@@ -197,6 +208,63 @@ def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     return out
 
 
+def hub_plant_params(n: int) -> list[SandiaParams]:
+    """n beams: beam i drawn by the sandia mismatch scenario under seed i, sensor seed i, noise on."""
+    return [load_sandia_params(overrides={**draw_choice("sandia", ScenarioChoice("mismatch", i, 1.0)).overrides,
+                                          "sensors.noise": True, "sensors.seed": i}) for i in range(n)]
+
+
+def hub_single_loop(params: SandiaParams, n: int) -> float:
+    """Seconds for n periods of one beam and its sensors with the PD law."""
+    model = SandiaModel(params)
+    sensors = make_sandia_sensors(params, model)
+    h = params.period
+    u = np.empty(1)
+    start = time.perf_counter()
+    for _ in range(n):
+        y = sensors.sample(model.truth())
+        u[0] = HUB_KP * (HUB_TARGET - y["hub_angle"]) - HUB_KD * y["hub_velocity"]
+        model.step(u, h)
+    return time.perf_counter() - start
+
+
+def hub_batch_loop(params: list[SandiaParams], n: int) -> float:
+    """Seconds for n periods of the beam batch and its sensors with the PD law as array code."""
+    batch = SandiaBatch(params)
+    sensors = SandiaBatchSensors([p.sensors for p in params], [p.motor.gear_ratio for p in params])
+    h = params[0].period
+    u = np.empty((len(params), 1))
+    start = time.perf_counter()
+    for _ in range(n):
+        y = sensors.sample(batch.truth_array())
+        u[:, 0] = HUB_KP * (HUB_TARGET - y[:, 0]) - HUB_KD * y[:, 1]
+        batch.step(u, h)
+    if batch.diverged.size:
+        raise RuntimeError(f"beams {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def measure_hub(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
+    """The sandia single loop and batches, alternated round by round, best round kept."""
+    plants = hub_plant_params(max(sizes))
+    period = plants[0].period
+    n = round(seconds / period)
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: hub_single_loop(plants[0], m))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: hub_batch_loop(plants[:s], m))
+    add_vector_cases(cases, "sandia", sizes, hub_law)
+    best = best_rounds(cases, rounds, n)
+    out: dict[str, object] = {"rig": "sandia", "method": "rk4", "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
+def hub_law(observation: np.ndarray) -> np.ndarray:
+    """u = kp (r - th) - kd th' on a sandia observation [hub_angle, hub_velocity, accel x2, r, r', ...]."""
+    return (HUB_KP * (observation[:, 4] - observation[:, 0]) - HUB_KD * observation[:, 1])[:, None]
+
+
 def hust_law(observation: np.ndarray) -> np.ndarray:
     """u = 2.5 -+ kp (r - y) on a hust observation [position, p1, p2, reference...]."""
     e = KP * (observation[:, 3] - observation[:, 0])
@@ -298,7 +366,7 @@ def main() -> int:
     parser.add_argument("--sizes", default="1,10,100,300", help="comma-separated batch sizes")
     parser.add_argument("--sync-size", type=int, default=10, help="SyncVectorEnv size for comparison (0: none)")
     parser.add_argument("--methods", default="rk4,dopri5", help="comma-separated integrator methods")
-    parser.add_argument("--rigs", default="hust,zju,two_link", help="comma-separated rigs, of hust, zju, two_link")
+    parser.add_argument("--rigs", default=",".join(RIGS), help=f"comma-separated rigs, of {', '.join(RIGS)}")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args()
     try:
@@ -308,8 +376,8 @@ def main() -> int:
     if any(s < 1 for s in sizes) or args.seconds <= 0.0 or args.rounds < 1 or args.sync_size < 0:
         parser.error("--sizes must be >= 1, --seconds > 0, --rounds >= 1, --sync-size >= 0")
     rigs = args.rigs.split(",")
-    if not set(rigs) <= {"hust", "zju", "two_link"}:
-        parser.error(f"--rigs must name hust, zju or two_link, got {args.rigs!r}")
+    if not set(rigs) <= set(RIGS):
+        parser.error(f"--rigs must name {', '.join(RIGS)}, got {args.rigs!r}")
     machine = machine_description()
     results = []
     runs = [(lambda m=method: measure(m, args.seconds, args.rounds, sizes, args.sync_size))
@@ -318,6 +386,8 @@ def main() -> int:
         runs.append(lambda: measure_zju(args.seconds, args.rounds, sizes))
     if "two_link" in rigs:
         runs.append(lambda: measure_arm(args.seconds, args.rounds, sizes))
+    if "sandia" in rigs:
+        runs.append(lambda: measure_hub(args.seconds, args.rounds, sizes))
     for run in runs:
         result = run()
         results.append(result)
