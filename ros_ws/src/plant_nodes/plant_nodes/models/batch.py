@@ -1,11 +1,12 @@
 """What every rig's batch form shares: N single-plant models whose arrays are rows of the batch's.
 
 A batch (:mod:`~plant_nodes.models.hust_batch`, :mod:`~plant_nodes.models.zju_batch`,
-:mod:`~plant_nodes.models.two_link_batch`) holds one model of the rig per plant, makes the model's state
-and constants rows of its own arrays (so the model's reset, state and truth read and write the batch)
-and steps all of them by one compiled call per period that runs the single model's own compiled step
-per plant. This base holds the bookkeeping around that call: the plants' parameters checked, their time
-since reset, which are frozen after a failed period, and the checks of a command and a step.
+:mod:`~plant_nodes.models.two_link_batch`, :mod:`~plant_nodes.models.sandia_batch`) holds one model of the
+rig per plant, makes the model's state and constants rows of its own arrays (so the model's reset, state
+and truth read and write the batch) and steps all of them by one compiled call per period that runs the
+single model's own compiled step per plant. This base holds the bookkeeping around that call: the
+plants' parameters checked, their time since reset, which are frozen after a failed period, and the
+checks of a command and a step.
 """
 
 from __future__ import annotations
