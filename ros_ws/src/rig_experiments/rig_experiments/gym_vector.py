@@ -2,8 +2,10 @@
 
 :class:`RigVectorEnv` is N copies of :class:`~rig_experiments.gym_env.RigEnv` stepped together: the
 plants are one batch of the rig (:class:`~plant_nodes.models.hust_batch.HustBatch`,
-:class:`~plant_nodes.models.zju_batch.ZjuBatch`) and their sensors one batch of its sensors, the command
-path (range check, clamp, DAC) and the reward are array code over the sub-environments.
+:class:`~plant_nodes.models.zju_batch.ZjuBatch`, :class:`~plant_nodes.models.two_link_batch.TwoLinkBatch`,
+:class:`~plant_nodes.models.sandia_batch.SandiaBatch`, :class:`~plant_nodes.models.press_batch.PressBatch`)
+and their sensors one batch of its sensors, the command path (range check, clamp, DAC) and the reward
+are array code over the sub-environments.
 Sub-environment i gives what ``RigEnv`` gives with the same seeds and actions, bit for bit
 (tests/rig_experiments/test_gym_vector.py): seeds as ``gymnasium.vector.SyncVectorEnv`` hands them
 out (an int s: s, s + 1, ...; a list: one per sub-environment), each sub-environment's own generator
@@ -15,11 +17,12 @@ episode ended resets it (its action is ignored, reward 0, neither terminated nor
 difference from ``RigEnv``, where a diverged plant raises PlantDivergedError: here the diverged
 sub-environment's episode terminates (``info["diverged"]`` marks it) and the others go on.
 
-Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust and zju), with the
-ideal I/O timing (the command of sample k applies at t_k for one whole period, as the paper's
-simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
+Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust, zju, two_link,
+sandia and press), with the ideal I/O timing (the command of sample k applies at t_k for one whole period, as the
+paper's simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
 holds the batch's truth signals (:data:`~plant_nodes.models.zju_batch.TRUTH_NAMES` for zju: not the
-chamber temperatures and the spool, which RigEnv's info also has).
+chamber temperatures and the spool, which RigEnv's info also has; for sandia all of RigEnv's, named by the
+batch, as they depend on the number of modes).
 """
 
 from __future__ import annotations
@@ -38,12 +41,13 @@ from gymnasium.vector.utils import batch_space
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
-from plant_nodes.models import hust_batch, two_link_batch, zju_batch
+from plant_nodes.models import hust_batch, sandia_batch, two_link_batch, zju_batch
 from plant_nodes.models.batch import check_batch_size
 from plant_nodes.models.hust import load_hust_params
 from plant_nodes.models.press import load_press_params
 from plant_nodes.models.press_batch import TRUTH_NAMES as PRESS_TRUTH_NAMES
 from plant_nodes.models.press_batch import PressBatch, PressBatchSensors
+from plant_nodes.models.sandia import load_sandia_params
 from plant_nodes.models.two_link import load_two_link_params
 from plant_nodes.models.zju import load_zju_params
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
@@ -69,7 +73,7 @@ class BatchForm:
     batch: type
     sensors: Callable[[list[Any]], Any]
     reset_sensors: Callable[[Any, int, Any], None]
-    truth_names: tuple[str, ...]
+    truth_names: tuple[str, ...] | None  # None: the batch's own ``truth_names`` (sandia's: its mode count's)
     timed_sensors: bool  # the sensors take each plant's sample time (a scripted fault), as Rig.sample gives it
 
 
@@ -90,20 +94,14 @@ BATCH_FORMS = {
     "two_link": BatchForm(load_two_link_params, two_link_batch.TwoLinkBatch,
                           lambda ps: two_link_batch.TwoLinkBatchEncoders([p.encoders for p in ps]),
                           lambda bank, i, p: bank.reset_plant(i, p.encoders), two_link_batch.TRUTH_NAMES, False),
+    "sandia": BatchForm(load_sandia_params, sandia_batch.SandiaBatch,
+                        lambda ps: sandia_batch.SandiaBatchSensors([p.sensors for p in ps],
+                                                                   [p.motor.gear_ratio for p in ps]),
+                        lambda bank, i, p: bank.reset_plant(i, p.sensors, p.motor.gear_ratio), None, False),
+    # the press's sensors (two accelerometers and the force reference, no gauge); its truth: all of PressModel's
+    "press": BatchForm(load_press_params, PressBatch, lambda ps: PressBatchSensors([p.sensors for p in ps]),
+                       lambda bank, i, p: bank.reset_plant(i, p.sensors), PRESS_TRUTH_NAMES, False),
 }
-
-
-# ---- press (issue 20 item 2): its batch form, in a block of its own -----------------------------
-def _press_form() -> BatchForm:
-    """The press's form: its sensors (two accelerometers and the force reference, no gauge) made from each
-    plant's ``sensors`` group; ``info["truth"]`` holds all of PressModel.truth's signals."""
-    return BatchForm(load_press_params, PressBatch, lambda ps: PressBatchSensors([p.sensors for p in ps]),
-                     lambda bank, i, p: bank.reset_plant(i, p.sensors), PRESS_TRUTH_NAMES, False)
-
-
-BATCH_FORMS["press"] = _press_form()
-# ---- end of press ---------------------------------------------------------------------------------
-
 BATCH_RIGS = tuple(BATCH_FORMS)
 
 
@@ -165,6 +163,8 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         base = [self._plant(0)] * self.num_envs
         self.batch = self._form.batch(base)
         self.sensors = self._form.sensors(base)
+        names = self._form.truth_names
+        self._truth_names: tuple[str, ...] = names if names is not None else self.batch.truth_names
 
     # -- the plants -------------------------------------------------------------------------------
     def _plant(self, seed: int) -> Any:
@@ -309,7 +309,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         """RigEnv's info as arrays over the sub-environments; ``seed`` (with its ``_seed`` mask) where one reset."""
         info: dict[str, Any] = {"t": self._time_s(),
                                 "k": self._k.copy(), "command": self._command.copy(),
-                                "truth": {name: truth[:, j] for j, name in enumerate(self._form.truth_names)},
+                                "truth": {name: truth[:, j] for j, name in enumerate(self._truth_names)},
                                 "diverged": diverged, "clamped": self._clamped.copy()}
         if reset.any():
             info["seed"], info["_seed"] = drawn, reset.copy()
