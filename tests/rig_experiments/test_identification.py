@@ -9,7 +9,6 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from controller_nodes.reference_params import ReferenceParams
@@ -17,7 +16,8 @@ from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.params import parse_yaml
 from plant_nodes.models.hust import load_hust_params
 from rig_experiments.experiment import ExperimentSpec, validate
-from rig_experiments.identification.identify import Identification, identify
+from rig_experiments.identification.hust import HustPredictor
+from rig_experiments.identification.identify import Identification, identify, working_errors
 from rig_experiments.identification.report import write_report
 from tests.helpers import free_domain
 from tests.rig_experiments.identification_support import (
@@ -132,14 +132,15 @@ def test_the_pressure_sensors_calibration_is_fitted_and_keeps_friction_true(cali
     plant = {e.name: e for e in calibrated.result.estimates if not e.signed}
     estimates_around_truth(replace(calibrated, result=replace(calibrated.result, estimates=tuple(plant.values()))),
                            truth)
-    fitted = calibrated.result.values
-    readings = calibrated.recording
-    for channel in ("p1", "p2"):  # each sensor's error at its mean working pressure, offset and gain together
-        gauge = float(np.mean(readings.channel(channel))) - load_hust_params().pneumatics.atmospheric_pressure
-        error = {source: values[f"calibration.{channel}.offset"] + values[f"calibration.{channel}.gain"] * gauge
-                 for source, values in (("fit", fitted), ("truth", truth))}
-        print(channel, f"error at {gauge:.0f} Pa gauge: fitted {error['fit']:.0f} Pa, true {error['truth']:.0f} Pa")
-        assert abs(error["fit"] - error["truth"]) < 1e3  # a scale: the code of the 12-bit ADC is 1.22 kPa
+    errors = working_errors(HustPredictor(calibrated.recording, {}, calibrated.params), calibrated.result)
+    assert [e.channel for e in errors] == ["p1", "p2"]
+    patm = load_hust_params().pneumatics.atmospheric_pressure
+    for e in errors:  # each sensor's error at its mean working reading, offset and gain together, pinned
+        true = truth[f"calibration.{e.channel}.offset"] + truth[f"calibration.{e.channel}.gain"] * (e.reading - patm)
+        print(e, f"true {true:.0f} Pa")
+        resolution = calibrated.params.calibration.offset_resolution * calibrated.params.scales.pressure
+        assert abs(e.error - true) <= e.half_width < resolution, e  # inside, and known to the offsets' resolution
+        assert any(n.startswith(f"the {e.channel} sensor reads") for n in calibrated.notes)
     # the same fit told nothing of the sensors: their errors go into the Coulomb levels, with narrow intervals
     blind = identify(calibrated_bag, "hust", config=fast_config(tmp_path, "hust", 60, calibrated=(), name="blind.yaml"))
     wrong = [e.name for e in blind.result.estimates if e.name in COULOMB and not e.low <= truth[e.name] <= e.high]

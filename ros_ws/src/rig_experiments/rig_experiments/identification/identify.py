@@ -99,6 +99,37 @@ class Identification:
         return "\n".join(lines) + "\n"
 
 
+@dataclass(frozen=True)
+class WorkingError:
+    """A calibrated sensor's fitted error at its mean working reading, offset and gain error together, with its
+    interval (from the fit's covariance of the pair): the combination the bag pins when the two trade."""
+
+    channel: str
+    reading: float
+    error: float
+    half_width: float
+    unit: str
+
+
+def working_errors(predictor: ShootingPredictor, result: fitting.FitResult) -> list[WorkingError]:
+    """Per calibrated channel with both terms fitted: its error at the recording's mean reading of it."""
+    names = [e.name for e in result.estimates]
+    q = fitting.normal_quantile(result.confidence)
+    out = []
+    for channel in predictor.params.calibration.channels:
+        offset, gain = f"calibration.{channel}.offset", f"calibration.{channel}.gain"
+        if offset not in names or gain not in names or result.covariance is None:
+            continue
+        reading = float(np.mean(predictor.recording.channel(channel)))
+        arm = reading - predictor.calibration_reference(channel)  # what the gain error multiplies
+        i, j = names.index(offset), names.index(gain)
+        c = result.covariance
+        variance = c[i, i] + arm * arm * c[j, j] + 2.0 * arm * c[i, j]
+        out.append(WorkingError(channel, reading, float(result.values[offset] + arm * result.values[gain]),
+                                q * float(np.sqrt(max(variance, 0.0))), predictor.channel_unit(channel)))
+    return out
+
+
 def with_command_delay(params: IdentificationParams, samples: int | None) -> IdentificationParams:
     """``params`` with ``command_delay_samples`` replaced (None: as they are); a negative or non-integer count is
     a ParameterError."""
@@ -161,8 +192,12 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
             predictions.append(Prediction(label, str(rec.path), rec.t, p.measured, p.predict(values, starts),
                                           p.predicted, p.CHANNELS, params.window_samples))
     notes += [f"{e.name} is not identifiable from this bag: its {result.confidence:.0%} interval half-width "
-              f"{e.half_width:.3g} {e.unit} exceeds its value {e.value:.3g}" for e in result.estimates
+              f"{e.half_width:.3g} {e.unit} exceeds its value {e.value:.3g}"
+              + (f" and the resolution {e.resolution:.3g} {e.unit}" if e.signed else "") for e in result.estimates
               if not e.identifiable]
+    notes += [f"the {c.channel} sensor reads {c.error:+.4g} +- {c.half_width:.3g} {c.unit} off at its mean working "
+              f"reading {c.reading:.6g} {c.unit} (offset and gain error together: what the fit can tell of it)"
+              for c in working_errors(predictor, result)]
     notes += [f"{e.name} ended at a bound of the fit ({e.value:.4g} {e.unit}): widen it (--bounds) or doubt it"
               for e in result.estimates if e.at_bound]
     notes += predictor_type.CAVEATS
