@@ -159,9 +159,15 @@ class AutarepBatch(PlantBatch):
         self._models[i] = model
 
     def reset(self, x0: Any = 0.0) -> None:
-        """Every plant at rest at ``x0`` [rad] (one angle for all joints, or five), z = 0, commands off."""
+        """Every plant at rest, z = 0, commands off, at ``x0`` [rad]: one angle for every joint of every plant,
+        one per plant (N,) for its five joints, or five per plant (N, 5)."""
+        starts = np.asarray(x0, dtype=float)
+        if starts.shape not in ((), (len(self),), (len(self), N_JOINTS)):
+            raise ParameterError(f"AutarepBatch.reset: x0 must be one angle, one per plant ({len(self)},) or five "
+                                 f"per plant ({len(self)}, {N_JOINTS}), got shape {starts.shape}")
+        starts = np.broadcast_to(starts.reshape(starts.shape + (1,) * (2 - starts.ndim)), (len(self), N_JOINTS))
         for i in range(len(self)):
-            self.reset_plant(i, x0)
+            self.reset_plant(i, starts[i].copy())
 
     def reset_plant(self, i: int, x0: Any = None, params: AutarepParams | None = None) -> None:
         """Plant ``i`` at rest at ``x0`` (None: AutarepModel.reset's q = 0; with new ``params`` if given), its
