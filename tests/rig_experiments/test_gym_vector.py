@@ -10,8 +10,9 @@ import pytest
 from numpy.testing import assert_array_equal
 
 from msgs_bridge.errors import ParameterError
-from rig_experiments.gym_env import RigEnv
-from rig_experiments.gym_vector import RigVectorEnv
+from plant_nodes.rigs import RIGS
+from rig_experiments.gym_env import VECTOR_ENTRY_POINTS, RigEnv
+from rig_experiments.gym_vector import BATCH_RIGS, RigVectorEnv
 
 N_ENVS = 4
 # short episodes, so that the 130 steps cross two automatic resets; noisy sensors seeded per env and, with the
@@ -27,6 +28,8 @@ ZJU_FAULT = {"sensors.position_fault_step": 0.002, "sensors.position_fault_start
 ARM_TORQUES = (np.array([60.0, 15.0]), 50.0)  # two_link: about the torques holding the arm up, +/- 50 N m
 # press: blanking from the start of each stroke, so that the short episodes see its pulse (it starts at 0.3 s)
 PRESS_BLANKING = {"excitation.blanking.start_phase": 0.0}
+# autarep: the tool accelerometer on, noisy (seeded per env), so that the batch's tool signals and its noise are used
+AUTAREP_ACCELEROMETER = {"sensors.accelerometer.enabled": True, "sensors.accelerometer.noise": True}
 
 
 def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
@@ -46,7 +49,8 @@ def _actions(env: RigVectorEnv, n_steps: int) -> np.ndarray:
     ("hust", 7, MISMATCH, {}), ("hust", [3, 1, 4, 1], NOMINAL, {}), ("zju", 7, MISMATCH, ZJU_FAULT),
     ("zju", [3, 1, 4, 1], NOMINAL, {}), ("two_link", 7, MISMATCH, {}), ("two_link", [3, 1, 4, 1], NOMINAL, {}),
     ("press", 7, MISMATCH, PRESS_BLANKING), ("press", [3, 1, 4, 1], NOMINAL, {}),
-    ("sandia", 7, MISMATCH, {}), ("sandia", [3, 1, 4, 1], NOMINAL, {})])
+    ("sandia", 7, MISMATCH, {}), ("sandia", [3, 1, 4, 1], NOMINAL, {}),
+    ("autarep", 7, MISMATCH, {}), ("autarep", [3, 1, 4, 1], NOMINAL, AUTAREP_ACCELEROMETER)])
 def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], overrides: dict[str, object],
                                               plant: dict[str, object]) -> None:
     vector = RigVectorEnv(rig, N_ENVS, overrides=overrides, plant_overrides=plant)
@@ -73,7 +77,8 @@ def test_every_sub_environment_equals_rig_env(rig: str, seed: int | list[int], o
         ends += int(got[3].sum())
         assert vector.observation_space.contains(got[0])
     assert ends == 2 * N_ENVS  # every sub-environment truncated twice and reset after each
-    assert observations.shape == vector.observation_space.shape == (N_ENVS, *RigEnv(rig).observation_space.shape)
+    single = RigEnv(rig, overrides=overrides, plant_overrides=plant)  # its channels: autarep's accelerometer's too
+    assert observations.shape == vector.observation_space.shape == (N_ENVS, *single.observation_space.shape)
 
 
 def test_make_vec_builds_it_and_a_diverged_plant_ends_only_its_episode() -> None:
@@ -119,10 +124,16 @@ def test_make_vec_builds_the_press_vector_env() -> None:
     assert (info["truth"]["blanking_force"] > 0.0).all()  # PRESS_BLANKING: the pulse from the first period
 
 
+def test_every_rig_has_a_batch_form_and_a_vector_entry_point() -> None:
+    assert set(BATCH_RIGS) == set(RIGS) == set(VECTOR_ENTRY_POINTS)
+    env = gymnasium.make_vec("servo_rigs/autarep-v0", num_envs=2).unwrapped
+    assert isinstance(env, RigVectorEnv) and env.rig_name == "autarep" and env.action_space.shape == (2, 5)
+
+
 @pytest.mark.parametrize(("build", "match"), [
     (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
     (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
-    (lambda: RigVectorEnv("autarep", 2), "rig 'autarep' has no batch form"),
+    (lambda: RigVectorEnv("crane", 2), "rig 'crane' has no batch form"),
     (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
 ])
 def test_bad_vector_environments_are_named(build: object, match: str) -> None:

@@ -49,7 +49,7 @@ SEED_LIMIT = 2**31  # a seed drawn by the environment's own generator (reset wit
 NOISE_OVERRIDES = ("sensors.noise", "sensors.calibration_error")  # sensor_noise turns on those the rig has
 SENSOR_SEED = "sensors.seed"
 VECTOR_ENTRY_POINTS = {rig: "rig_experiments.gym_vector:make_vector_env"
-                       for rig in ("hust", "zju", "two_link", "press", "sandia")}  # the rigs with a batch form
+                       for rig in ("hust", "zju", "two_link", "press", "sandia", "autarep")}  # with a batch form
 
 
 @dataclass(frozen=True)

@@ -3,9 +3,9 @@
 :class:`RigVectorEnv` is N copies of :class:`~rig_experiments.gym_env.RigEnv` stepped together: the
 plants are one batch of the rig (:class:`~plant_nodes.models.hust_batch.HustBatch`,
 :class:`~plant_nodes.models.zju_batch.ZjuBatch`, :class:`~plant_nodes.models.two_link_batch.TwoLinkBatch`,
-:class:`~plant_nodes.models.sandia_batch.SandiaBatch`, :class:`~plant_nodes.models.press_batch.PressBatch`)
-and their sensors one batch of its sensors, the command path (range check, clamp, DAC) and the reward
-are array code over the sub-environments.
+:class:`~plant_nodes.models.sandia_batch.SandiaBatch`, :class:`~plant_nodes.models.press_batch.PressBatch`,
+:class:`~plant_nodes.models.autarep_batch.AutarepBatch`) and their sensors one batch of its sensors,
+the command path (range check, clamp, DAC) and the reward are array code over the sub-environments.
 Sub-environment i gives what ``RigEnv`` gives with the same seeds and actions, bit for bit
 (tests/rig_experiments/test_gym_vector.py): seeds as ``gymnasium.vector.SyncVectorEnv`` hands them
 out (an int s: s, s + 1, ...; a list: one per sub-environment), each sub-environment's own generator
@@ -17,12 +17,13 @@ episode ended resets it (its action is ignored, reward 0, neither terminated nor
 difference from ``RigEnv``, where a diverged plant raises PlantDivergedError: here the diverged
 sub-environment's episode terminates (``info["diverged"]`` marks it) and the others go on.
 
-Only the rigs with a batch form have a vector environment (:data:`BATCH_RIGS`: hust, zju, two_link,
-sandia and press), with the ideal I/O timing (the command of sample k applies at t_k for one whole period, as the
-paper's simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it. ``info["truth"]``
-holds the batch's truth signals (:data:`~plant_nodes.models.zju_batch.TRUTH_NAMES` for zju: not the
-chamber temperatures and the spool, which RigEnv's info also has; for sandia all of RigEnv's, named by the
-batch, as they depend on the number of modes).
+Every rig has a batch form and so a vector environment (:data:`BATCH_RIGS`: hust, zju, two_link, sandia,
+press and autarep), with the ideal I/O timing (the command of sample k applies at t_k for one whole period,
+as the paper's simulation); ``gymnasium.make_vec("servo_rigs/hust-v0", num_envs=N)`` builds it.
+``info["truth"]`` holds the batch's truth signals (:data:`~plant_nodes.models.zju_batch.TRUTH_NAMES` for
+zju: not the chamber temperatures and the spool, which RigEnv's info also has; for sandia all of RigEnv's,
+named by the batch, as they depend on the number of modes; for autarep the joint signals, and the tool's
+only with the tool accelerometer on, as they need Pinocchio's kinematics per plant).
 """
 
 from __future__ import annotations
@@ -41,7 +42,8 @@ from gymnasium.vector.utils import batch_space
 from msgs_bridge.errors import ParameterError
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
-from plant_nodes.models import hust_batch, sandia_batch, two_link_batch, zju_batch
+from plant_nodes.models import autarep_batch, hust_batch, sandia_batch, two_link_batch, zju_batch
+from plant_nodes.models.autarep import load_autarep_params
 from plant_nodes.models.batch import check_batch_size
 from plant_nodes.models.hust import load_hust_params
 from plant_nodes.models.press import load_press_params
@@ -101,6 +103,10 @@ BATCH_FORMS = {
     # the press's sensors (two accelerometers and the force reference, no gauge); its truth: all of PressModel's
     "press": BatchForm(load_press_params, PressBatch, lambda ps: PressBatchSensors([p.sensors for p in ps]),
                        lambda bank, i, p: bank.reset_plant(i, p.sensors), PRESS_TRUTH_NAMES, False),
+    # autarep: the encoders (and the tool accelerometer, if on); truth: the batch's (the tool's with the accelerometer)
+    "autarep": BatchForm(load_autarep_params, autarep_batch.AutarepBatch,
+                         lambda ps: autarep_batch.AutarepBatchSensors([p.sensors for p in ps], ps[0].robot.joints),
+                         lambda bank, i, p: bank.reset_plant(i, p.sensors), None, False),
 }
 BATCH_RIGS = tuple(BATCH_FORMS)
 
