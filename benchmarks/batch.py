@@ -31,8 +31,14 @@ its ``vector`` N (mismatch draws, sensor seed i, noise on; RK4 with 4 sub-steps 
 modes), a PD law on the hub's encoder and tachometer readings, u = kp (r - th) - kd th', slewing the hub
 to config/gym_env.yaml's sandia step (2.356 rad; clamped at the amplifier's +/-10 V at first).
 
+With ``--rigs`` including autarep: AutarepModel + AutarepSensors against AutarepBatch + AutarepBatchSensors
+and its ``vector`` N (mismatch draws, sensor seed i; torque drive, LuGre friction on every joint, RK4 with
+its sub-steps chosen per step), a joint PD law with a gravity bias on the encoder readings, the velocity
+their backward difference, tau = g(r) + kp (r - q) - kd (q_k - q_k-1) / h, holding config/gym_env.yaml's
+autarep step (the elbow at 0.1 rad, the other joints at 0) from rest at q = 0.
+
     python benchmarks/batch.py [--seconds 1] [--rounds 2] [--sizes 1,10,100,300] [--methods rk4,dopri5]
-        [--rigs hust,zju,two_link,press,sandia]
+        [--rigs hust,zju,two_link,press,sandia,autarep]
 """
 
 from __future__ import annotations
@@ -50,6 +56,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from machine import machine_description, write_figures
 
+from plant_nodes.models.autarep import AutarepModel, AutarepParams, load_autarep_params
+from plant_nodes.models.autarep_batch import AutarepBatch, AutarepBatchSensors
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.models.hust_batch import HustBatch, HustBatchSensors
 from plant_nodes.models.press import PressModel, PressParams, load_press_params
@@ -61,6 +69,7 @@ from plant_nodes.models.two_link_batch import TwoLinkBatch, TwoLinkBatchEncoders
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
 from plant_nodes.models.zju_batch import ZjuBatch, ZjuBatchSensors
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
+from plant_nodes.sensors.autarep import make_sensors as make_autarep_sensors
 from plant_nodes.sensors.encoders import JointEncoders
 from plant_nodes.sensors.hust import HustSensors
 from plant_nodes.sensors.press import make_sensors as make_press_sensors
@@ -80,7 +89,7 @@ ZJU_SINE = (0.0, 0.1, 0.5)  # the same sine about the zju cylinder's mid-stroke 
 ARM_KP, ARM_HOLD = 500.0, (60.0, 15.0)  # N m/rad and N m: the arm's spring law about its start, and a bias
 HUB_KP, HUB_KD = 10.0, 2.0  # V/rad, V s/rad: sandia's PD on the hub (the benchmark's law; not a paper controller)
 HUB_TARGET = 2.356  # rad: config/gym_env.yaml's sandia step (the paper's slew)
-RIGS = ("hust", "zju", "two_link", "press", "sandia")
+RIGS = ("hust", "zju", "two_link", "press", "sandia", "autarep")
 
 
 def plant_params(n: int, method: str) -> list[HustParams]:
@@ -426,6 +435,91 @@ def measure_press(seconds: float, rounds: int, sizes: list[int]) -> dict[str, ob
 # ---- end of press ---------------------------------------------------------------------------------
 
 
+# ---- autarep (issue 20 item 2) --------------------------------------------------------------------
+JOINT_KP, JOINT_KD = 200.0, 10.0  # N m/rad, N m s/rad: autarep's joint PD (the benchmark's law, not the paper's)
+JOINT_STEP = ("elbow", 0.1)  # joint, rad: config/gym_env.yaml's autarep reference (joint_step)
+
+
+def autarep_plant_params(n: int) -> list[AutarepParams]:
+    """n arms: arm i drawn by the autarep mismatch scenario under seed i, sensor seed i."""
+    return [load_autarep_params(overrides={**draw_choice("autarep", ScenarioChoice("mismatch", i, 1.0)).overrides,
+                                           "sensors.seed": i}) for i in range(n)]
+
+
+def joint_target(params: AutarepParams) -> tuple[np.ndarray, np.ndarray]:
+    """(r, g(r)): the held pose [rad] and the nominal arm's gravity torques there [N m] (the law's bias)."""
+    import pinocchio as pin
+
+    r = np.zeros(len(params.robot.joints))
+    joint, angle = JOINT_STEP
+    r[params.robot.joints.index(joint)] = angle
+    model = AutarepModel(params)
+    return r, np.array(pin.computeGeneralizedGravity(model.model, model.data, r))
+
+
+class JointPd:
+    """tau = g(r) + kp (r - q) - kd (q - q_previous) / h on rows of encoder readings (array code)."""
+
+    def __init__(self, target: tuple[np.ndarray, np.ndarray], period: float) -> None:
+        self.r, self.bias = target
+        self.period = period
+        self.previous: np.ndarray | None = None
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        rate = 0.0 if self.previous is None else (q - self.previous) / self.period
+        self.previous = q
+        return self.bias + JOINT_KP * (self.r - q) - JOINT_KD * rate
+
+    def on_observation(self, observation: np.ndarray) -> np.ndarray:
+        """The law on a vector env's observation [the five joints, reference...]."""
+        return self(observation[:, :len(self.r)].copy())
+
+
+def autarep_single_loop(params: AutarepParams, target: tuple[np.ndarray, np.ndarray], n: int) -> float:
+    """Seconds for n periods of one arm and its encoders with the PD law."""
+    model = AutarepModel(params)
+    sensors = make_autarep_sensors(params, model)
+    law, joints, h = JointPd(target, params.period), params.robot.joints, params.period
+    start = time.perf_counter()
+    for _ in range(n):
+        readings = sensors.sample(model.state)
+        model.step(law(np.array([readings[j] for j in joints])), h)
+    return time.perf_counter() - start
+
+
+def autarep_batch_loop(params: list[AutarepParams], target: tuple[np.ndarray, np.ndarray], n: int) -> float:
+    """Seconds for n periods of the arm batch and its encoders with the PD law as array code."""
+    batch = AutarepBatch(params)
+    sensors = AutarepBatchSensors([p.sensors for p in params], params[0].robot.joints)
+    law, h = JointPd(target, params[0].period), params[0].period
+    start = time.perf_counter()
+    for _ in range(n):
+        batch.step(law(sensors.sample(batch.state)), h)  # the encoders read the angles, the state's first columns
+    if batch.diverged.size:
+        raise RuntimeError(f"arms {batch.diverged.tolist()} diverged")
+    return time.perf_counter() - start
+
+
+def measure_autarep(seconds: float, rounds: int, sizes: list[int]) -> dict[str, object]:
+    """The autarep single loop, batches and vector environments, alternated round by round, best round kept."""
+    plants = autarep_plant_params(max(sizes))
+    period = plants[0].period
+    n = round(seconds / period)
+    target = joint_target(load_autarep_params())
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {
+        "single": (1, lambda m: autarep_single_loop(plants[0], target, m))}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: autarep_batch_loop(plants[:s], target, m))
+    for size in sizes:  # a law per vector env: the derivative keeps its previous readings
+        add_vector_cases(cases, "autarep", [size], JointPd(target, period).on_observation)
+    best = best_rounds(cases, rounds, n)
+    out: dict[str, object] = {"rig": "autarep", "method": "rk4", "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+# ---- end of autarep -------------------------------------------------------------------------------
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="rig time per loop (s)")
@@ -457,6 +551,8 @@ def main() -> int:
         runs.append(lambda: measure_press(args.seconds, args.rounds, sizes))
     if "sandia" in rigs:
         runs.append(lambda: measure_hub(args.seconds, args.rounds, sizes))
+    if "autarep" in rigs:
+        runs.append(lambda: measure_autarep(args.seconds, args.rounds, sizes))
     for run in runs:
         result = run()
         results.append(result)

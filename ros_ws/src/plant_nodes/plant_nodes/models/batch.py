@@ -2,12 +2,12 @@
 
 A batch (:mod:`~plant_nodes.models.hust_batch`, :mod:`~plant_nodes.models.zju_batch`,
 :mod:`~plant_nodes.models.two_link_batch`, :mod:`~plant_nodes.models.sandia_batch`,
-:mod:`~plant_nodes.models.press_batch`) holds one model of the rig per plant, makes the model's state and
-constants rows of its own arrays (so the model's reset, state and truth read and write the batch) and
-steps all of them by one compiled call per period that runs the single model's own compiled step per
-plant (press: the model's own discretised matrices and BLAS call, which its numpy step makes). This base
-holds the bookkeeping around that call: the plants' parameters checked, their time since reset, which are
-frozen after a failed period, and the checks of a command and a step.
+:mod:`~plant_nodes.models.press_batch`, :mod:`~plant_nodes.models.autarep_batch`) holds one model of the rig
+per plant, makes the model's state and constants rows of its own arrays (so the model's reset, state and
+truth read and write the batch) and steps all of them by one compiled call per period that runs the single
+model's own compiled step per plant (press: the model's own discretised matrices and BLAS call, which its
+numpy step makes). This base holds the bookkeeping around that call: the plants' parameters checked, their
+time since reset, which are frozen after a failed period, and the checks of a command and a step.
 """
 
 from __future__ import annotations
