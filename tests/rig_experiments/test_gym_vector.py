@@ -124,6 +124,18 @@ def test_make_vec_builds_the_press_vector_env() -> None:
     assert (info["truth"]["blanking_force"] > 0.0).all()  # PRESS_BLANKING: the pulse from the first period
 
 
+@pytest.mark.parametrize("rig", BATCH_RIGS)
+def test_a_kept_info_is_not_rewritten_by_the_next_step(rig: str) -> None:
+    """``info["diverged"]`` is the step's own array: a batch that marks its failures in place (two_link, press)
+    must not change what an earlier step returned."""
+    env = RigVectorEnv(rig, 2)
+    env.reset(seed=0)
+    action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    first = env.step(action)[4]["diverged"]
+    second = env.step(action)[4]["diverged"]
+    assert first is not second and not np.shares_memory(first, second)
+
+
 def test_every_rig_has_a_batch_form_and_a_vector_entry_point() -> None:
     assert set(BATCH_RIGS) == set(RIGS) == set(VECTOR_ENTRY_POINTS)
     env = gymnasium.make_vec("servo_rigs/autarep-v0", num_envs=2).unwrapped

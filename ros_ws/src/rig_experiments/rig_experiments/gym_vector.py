@@ -261,7 +261,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
         else:
             self._command = clamped
             self.batch.step(clamped, self.period)
-        diverged = self.batch.failed
+        diverged = self.batch.failed.copy()  # the batch may rewrite its array next period: a kept info stays
         self._k += ~resetting & ~diverged
         observation, truth = self._observe()
         outside = self._outside_travel(observation) | diverged
