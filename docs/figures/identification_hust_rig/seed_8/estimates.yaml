@@ -1,17 +1,22 @@
-# hust parameters identified from /tmp/tmp2awycz2y/seed_8/fit_run/bag by scripts/identify.py
+# hust parameters identified from /tmp/tmp2re_36kp/seed_8/fit_run/bag by scripts/identify.py
 # (95% intervals; a parameter marked 'not identifiable' holds the fit's
 # value, which the bag does not determine).
 # Use: run_experiment.py --plant-overrides "$(cat FILE)"
-lugre.sigma0: 28103.453098429174  # +- 6575 N/m
-lugre.sigma1: 0.006274207073060825  # +- 0.002779 N s/m
-lugre.positive.static_force: 19.969301535882742  # +- 123.2 N, NOT IDENTIFIABLE from this bag
-lugre.positive.coulomb_force: 14.603931188083891  # +- 0.7782 N
-lugre.positive.stribeck_velocity: 0.002010111631602967  # +- 0.04614 m/s, NOT IDENTIFIABLE from this bag
-lugre.positive.viscous: 25.224763556402934  # +- 1.163 N s/m
-lugre.negative.static_force: 77.41923514556802  # +- 25.68 N
-lugre.negative.coulomb_force: 1.4468005625749578  # +- 0.5302 N
-lugre.negative.stribeck_velocity: 0.03347196274332055  # +- 0.007523 m/s
-lugre.negative.viscous: 18.292548875901804  # +- 0.8633 N s/m
-valves.coefficient_supply: 4.883676451359716e-07  # +- 7.929e-10 m^2/V
-valves.coefficient_exhaust: 5.416413304829594e-07  # +- 3.866e-09 m^2/V
-cylinder.mass: 0.5074719432926353  # +- 0.001446 kg
+lugre.sigma0: 6742.357163971635  # +- 1.01e+04 N/m, NOT IDENTIFIABLE from this bag
+lugre.sigma1: 1.9899393309982754  # +- 19.55 N s/m, NOT IDENTIFIABLE from this bag
+lugre.positive.static_force: 109.80407843085214  # +- 3.933e+05 N, NOT IDENTIFIABLE from this bag
+lugre.positive.coulomb_force: 4.088365353053625  # +- 0.8682 N
+lugre.positive.stribeck_velocity: 0.008288804685520125  # +- 2.835 m/s, NOT IDENTIFIABLE from this bag
+lugre.positive.viscous: 30.748005503268637  # +- 0.8821 N s/m
+lugre.negative.static_force: 94.48419171954345  # +- 2.986e+04 N, NOT IDENTIFIABLE from this bag
+lugre.negative.coulomb_force: 4.416082947864773  # +- 1.012 N
+lugre.negative.stribeck_velocity: 0.022725022268733498  # +- 1.382 m/s, NOT IDENTIFIABLE from this bag
+lugre.negative.viscous: 25.671000819823448  # +- 1.378 N s/m
+valves.coefficient_supply: 4.973479821629285e-07  # +- 4.58e-09 m^2/V
+valves.coefficient_exhaust: 5.389629579137364e-07  # +- 2.16e-09 m^2/V
+cylinder.mass: 0.5063829055127383  # +- 0.006864 kg
+# The sensors' calibration errors fitted with them (not plant parameters: a sensor reads ref + (1 + gain) (value - ref) + offset; recalibrate, or correct the readings):
+#   calibration.p1.offset: 7201.7 +- 1.29e+03 Pa
+#   calibration.p1.gain: -0.00475689 +- 0.00501 1, NOT IDENTIFIABLE from this bag
+#   calibration.p2.offset: -4512 +- 1.28e+03 Pa
+#   calibration.p2.gain: -0.0199195 +- 0.00452 1
