@@ -1,0 +1,154 @@
+"""Closed loops on a rig's batch form: every plant's result equals run_closed_loop's for its parameters, bit for bit."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+
+from controller_nodes.registry import make_controller
+from msgs_bridge.errors import ParameterError
+from plant_nodes.errors import PlantDivergedError
+from plant_nodes.rig import Rig
+from plant_nodes.scenarios import draw_scenario
+from rig_experiments.batch_loop import run_closed_loops
+from rig_experiments.closed_loop import ClosedLoopResult, run_closed_loop
+from rig_experiments.studies import tran2021_hust as th
+from rig_experiments.studies import tran2021_hust_robustness as hr
+
+N_PERIODS = 2500  # 2.9 s of the hust rig: the step's rise and standstill, most of a 1 Hz sine's three periods
+STROKE_M = 0.3  # config/hust.yaml's cylinder.stroke
+SINE = th.Case("sine 1 Hz", "sine", 1.0, 3.0)
+STEP = th.Case("step 0.25 m", "step", 0.25, 3.0)
+# a plant that diverges in its fifth period: one RK4 step per period on a 0.1 ml cap-side dead volume
+DIVERGING = {"integrator.max_substep": 0.00116, "cylinder.dead_volume_cap": 1e-7}
+DIVERGED_PERIOD = 4
+
+
+def _plants(rig: str = "hust") -> list[dict[str, Any]]:
+    """The nominal plant and three mismatch draws (friction only, at scale 2, and everything at scale 1), with
+    noisy sensors seeded per plant."""
+    draws = ([{}, hr.friction_draw(1, 2.0), hr.friction_draw(2, 2.0), hr.friction_draw(3, 1.0, "all")]
+             if rig == "hust" else [{}, *(draw_scenario(rig, "mismatch", s, 1.0).overrides for s in (1, 2))])
+    return [{"sensors.noise": True, "sensors.calibration_error": True, "sensors.seed": 10 + i, **d}
+            for i, d in enumerate(draws)]
+
+
+def assert_same(batch: ClosedLoopResult, single: ClosedLoopResult, truth_names: Any = None) -> None:
+    """Every array of the two results equal, bit for bit; the truth of ``truth_names`` (default: all)."""
+    for name in ("t", "y", "r", "u", "measurement"):
+        assert_array_equal(getattr(batch, name), getattr(single, name), err_msg=name, strict=True)
+    names = single.truth.keys() if truth_names is None else truth_names
+    assert set(batch.truth) == set(names)
+    for name in names:
+        assert_array_equal(batch.truth[name], single.truth[name], err_msg=name, strict=True)
+    assert batch.signals.keys() == single.signals.keys()
+    for name, values in single.signals.items():
+        assert_array_equal(batch.signals[name], values, err_msg=name, strict=True)
+    assert batch.stats == single.stats
+
+
+def _single(rig: str, law: str, overrides: Mapping[str, Any], case: Any, n: int = N_PERIODS) -> ClosedLoopResult:
+    built = Rig.build(rig, overrides=overrides)
+    reference = case.reference(built.params.cylinder.stroke) if rig == "hust" else case
+    return run_closed_loop(built, make_controller(rig, law), reference, n_periods=n)
+
+
+@pytest.mark.parametrize("law", ["mss", "mss_lugre"])
+@pytest.mark.parametrize("case", [SINE, STEP], ids=["sine", "step"])
+def test_hust_plants_equal_their_single_loops(law: str, case: th.Case) -> None:
+    plants = _plants()
+    results = run_closed_loops("hust", [make_controller("hust", law) for _ in plants], case.reference(STROKE_M),
+                               n_periods=N_PERIODS, plant_overrides=plants)
+    assert len(results) == len(plants)
+    for result, overrides in zip(results, plants, strict=True):
+        assert_same(result, _single("hust", law, overrides, case))
+    assert not np.array_equal(results[0].y, results[1].y)  # the plants differ, and so do their runs
+
+
+def test_mixed_laws_and_references_in_one_batch() -> None:
+    """Each plant its own law and reference (the batch shares one period, nothing else)."""
+    laws, cases = ["mss", "mss_lugre_tuned", "mss_lugre"], [SINE, STEP, STEP]
+    plants = _plants()[:3]
+    references = [c.reference(STROKE_M) for c in cases]
+    results = run_closed_loops("hust", [make_controller("hust", law) for law in laws], references,
+                               n_periods=500, plant_overrides=plants)
+    for result, law, case, overrides in zip(results, laws, cases, plants, strict=True):
+        assert_same(result, _single("hust", law, overrides, case, 500))
+
+
+def test_zju_plants_equal_their_single_loops() -> None:
+    """zju's timed sensors (a scripted position fault in one plant) and its batch's truth signals."""
+    from plant_nodes.models.zju_batch import TRUTH_NAMES
+    from rig_experiments.studies.meng2014_zju import Row
+
+    plants = _plants("zju")
+    plants[1].update({"sensors.position_fault_step": 0.002, "sensors.position_fault_start": 0.3,
+                      "sensors.position_fault_end": 0.6})
+    reference = Row("sine", "sine", 3.14, 1.88).reference()
+    results = run_closed_loops("zju", [make_controller("zju", "c1") for _ in plants], reference, n_periods=1000,
+                               plant_overrides=plants)
+    for result, overrides in zip(results, plants, strict=True):
+        assert_same(result, _single("zju", "c1", overrides, reference, 1000), TRUTH_NAMES)
+
+
+def test_a_diverged_plant_raises_by_default_naming_it_and_the_period() -> None:
+    plants = [{}, DIVERGING, {}]
+    with pytest.raises(PlantDivergedError, match=rf"in period {DIVERGED_PERIOD} .*plants \[1\] diverged"):
+        run_closed_loops("hust", [make_controller("hust", "mss") for _ in plants], STEP.reference(STROKE_M),
+                         n_periods=50, plant_overrides=plants)
+    with pytest.raises(PlantDivergedError):  # as the single loop does
+        _single("hust", "mss", DIVERGING, STEP, 50)
+
+
+def test_a_diverged_plant_truncated_on_request_and_marked_the_others_complete() -> None:
+    plants = [{}, DIVERGING, {"sensors.noise": True}]
+    results = run_closed_loops("hust", [make_controller("hust", "mss") for _ in plants], STEP.reference(STROKE_M),
+                               n_periods=50, plant_overrides=plants, on_diverged="truncate")
+    diverged = results[1]
+    assert diverged.t.size == DIVERGED_PERIOD and diverged.stats["diverged"]["period"] == DIVERGED_PERIOD
+    assert "plants [1] diverged" in diverged.stats["diverged"]["message"]
+    single = _single("hust", "mss", DIVERGING, STEP, DIVERGED_PERIOD)  # the periods before the failed one
+    stats = {k: v for k, v in diverged.stats.items() if k != "diverged"}
+    assert_same(ClosedLoopResult(**{**diverged.__dict__, "stats": single.stats}), single)
+    assert stats["steps"] == DIVERGED_PERIOD + 1  # the law ran the failed period's step; the plant did not take it
+    for i in (0, 2):
+        assert "diverged" not in results[i].stats
+        assert_same(results[i], _single("hust", "mss", plants[i], STEP, 50))
+
+
+def _mss(n: int = 1, **overrides: Any) -> list[Any]:
+    return [make_controller("hust", "mss", overrides or None) for _ in range(n)]
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda: run_closed_loops("hust", [], STEP.reference(STROKE_M), n_periods=10),
+     "batch size must be an integer of at least 1"),
+    (lambda: run_closed_loops("hust", _mss(2), STEP.reference(STROKE_M), n_periods=10, plant_overrides=[{}]),
+     r"plant_overrides must be one mapping per controller \(2\), got 1 mappings"),
+    (lambda: run_closed_loops("hust", _mss(2), [STEP.reference(STROKE_M)] * 3, n_periods=10),
+     "3 references for 2 controllers"),
+    (lambda: run_closed_loops("hust", [*_mss(1), *_mss(1, period=0.002)], STEP.reference(STROKE_M), n_periods=10),
+     r"periods differ: controller 1 runs at 0.002 s, controller 0 at 0.00116 s"),
+    (lambda: run_closed_loops("hust", _mss(2, period=0.002), STEP.reference(STROKE_M), n_periods=10),
+     r"the controllers' period 0.002 s is not the rig's 0.00116 s"),
+    (lambda: run_closed_loops("hust", _mss(1) * 2, STEP.reference(STROKE_M), n_periods=10),
+     "a controller instance appears twice"),
+    (lambda: run_closed_loops("two_link", _mss(1), STEP.reference(STROKE_M), n_periods=10),
+     "rig 'two_link' has no batch closed loop"),
+    (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10, io_timing_profile="rig"),
+     "ideal I/O timing only, got profile 'rig'"),
+    (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10,
+                              io_timing={"command_delay": 1.0}), "command_delay 1.0"),
+    (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10,
+                              plant_overrides=[{"valves.dead_time": 0.005}]), "valve dead time"),
+    (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=0), "n_periods must be"),
+    (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10, on_diverged="ignore"),
+     "on_diverged must be one of"),
+])
+def test_bad_input_is_refused_naming_the_thing(call: Any, message: str) -> None:
+    with pytest.raises(ParameterError, match=message):
+        call()
