@@ -7,6 +7,8 @@ built from them, and the CLI's errors.
 
 from __future__ import annotations
 
+import inspect
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -55,6 +57,22 @@ def test_short_runs_at_the_values_they_produce(runs: list[dict]) -> None:
     assert fast[1]["tuned_beats_mss"] == 1.0 and fast[1]["tuned_beats_mss_lugre"] == 1.0
     assert c[f"{hr.SLOW}: e_max_ss"][0]["mss"]["median"] is None  # not run here
     assert "| sine 1 Hz: e_max_ss (mm) | 2 | 1 |" in hr.curves_markdown(c)
+
+
+def test_batched_study_rows_equal_the_per_run_path() -> None:
+    """run_study's batches (the draws of a law and a case as the plants of one batch, on two worker processes)
+    give the per-run path's rows, in its order, bit for bit; a run with a valve dead time goes per run."""
+    params = hr.load_robustness_params(overrides={"step_duration": 1.0, "step_window": 0.5, "friction.scales": [2.0],
+                                                  "friction.seeds": 2, "friction.draw": "all"})
+    items = [s for s in hr.specs(params) if s["case"].name != hr.SLOW]
+    items.append({**items[-1], "seed": 99, "plant": {"valves.dead_time": 0.002}})
+    assert not hr.batchable(items[-1]) and all(hr.batchable(s) for s in items[:-1])
+    batched = hr.run_specs(items, processes=2)
+    per_run = hr.run_specs(items, processes=1, batched=False)
+    assert [(r["controller"], r["case"], r["seed"]) for r in batched] == [
+        (s["controller"], s["case"].name, s["seed"]) for s in items]
+    assert json.dumps(batched) == json.dumps(per_run)  # NaN-safe, every float's repr
+    assert inspect.signature(hr.run_study).parameters["batched"].default is True  # unless told otherwise
 
 
 @pytest.mark.parametrize(("argv", "message"), [

@@ -7,8 +7,15 @@ by the rig's ``mismatch`` scenario (:func:`plant_nodes.scenarios.draw_scenario`,
 friction is kept (``draw: friction``; ``all`` keeps the mass and valve coefficients too); the mismatch
 magnitude is the scenario's ``scale`` (0 = the exact copy, 1 = the cited ranges), ``seeds`` draws per
 scale; the controllers keep the paper's set. Cases: the 0.25 m step (rise time 10-90 %, steady max
-error) and the 0.1 Hz and 1 Hz sines of the table (steady max error over the last period), each run by
-:func:`tran2021_hust.run_spec` (the table's ``simulate``: 12-bit DAC, the rig's sensors) on worker processes.
+error) and the 0.1 Hz and 1 Hz sines of the table (steady max error over the last period), each run as
+:func:`tran2021_hust.run_spec` runs it (the table's ``simulate``: 12-bit DAC, the rig's sensors).
+
+:func:`run_study` runs the draws of one law and one case together, as the plants of one batch
+(:func:`rig_experiments.batch_loop.run_closed_loops`: one compiled call per period for the plants, the
+laws in a loop), the batches on worker processes; every row equals the per-run path's
+(``batched=False``: one :func:`tran2021_hust.run_spec` per run), bit for bit
+(tests/rig_experiments/studies/test_tran2021_hust_robustness.py). A run whose plant the batch cannot take
+(a valve dead time: the hust batch has no command history) goes the per-run path.
 """
 
 from __future__ import annotations
@@ -19,10 +26,13 @@ from pathlib import Path
 from typing import Any
 
 from controller_nodes.errors import ParameterError
+from controller_nodes.references import Reference
+from controller_nodes.registry import make_controller
 from msgs_bridge.params import load_parameters, param
 from msgs_bridge.share import config_file
 from plant_nodes.models.hust import load_hust_params
 from plant_nodes.scenarios import draw_scenario
+from rig_experiments.batch_loop import run_closed_loops
 from rig_experiments.studies import tran2021_hust as th
 from rig_experiments.studies.mismatch_robustness import band_text, fraction_below, spread
 from rig_experiments.studies.tables import markdown_table
@@ -96,7 +106,12 @@ def friction_draw(seed: int, scale: float, draw: str = "friction") -> dict[str, 
 def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     """One run: ``spec`` = controller, case (a tran2021_hust.Case), magnitude, seed, plant overrides."""
     out = th.run_spec({"controller": spec["controller"], "case": spec["case"], "plant": spec["plant"]})
-    return {**{k: v for k, v in spec.items() if k != "case"}, "case": spec["case"].name, "metrics": out["metrics"]}
+    return _row(spec, out["metrics"])
+
+
+def _row(spec: Mapping[str, Any], metrics: Mapping[str, Any]) -> dict[str, Any]:
+    """A run's row: its spec with the case's name, and its metrics."""
+    return {**{k: v for k, v in spec.items() if k != "case"}, "case": spec["case"].name, "metrics": metrics}
 
 
 def specs(params: RobustnessParams) -> list[dict[str, Any]]:
@@ -107,10 +122,63 @@ def specs(params: RobustnessParams) -> list[dict[str, Any]]:
             for m, s in draws for case in params.cases() for law in LAWS]
 
 
-def run_study(params: RobustnessParams, processes: int = 2) -> list[dict[str, Any]]:
-    """Every run's metrics (:func:`run_one`), on ``processes`` worker processes (1: in this one)."""
-    items = specs(params)
-    return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
+def run_study(params: RobustnessParams, processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
+    """Every run's metrics (:func:`run_one`'s rows, in :func:`specs`' order) on ``processes`` worker processes
+    (1: in this one): the draws of a law and a case as one batch, or one run at a time (``batched=False``)."""
+    return run_specs(specs(params), processes, batched)
+
+
+def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
+    """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
+    parts = _parts(items) if batched else [[i] for i in range(len(items))]
+    work = [[items[i] for i in part] for part in parts]
+    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
+    rows: list[dict[str, Any]] = [{}] * len(items)
+    for part, part_rows in zip(parts, done, strict=True):
+        for i, row in zip(part, part_rows, strict=True):
+            rows[i] = row
+    return rows
+
+
+def batchable(spec: Mapping[str, Any]) -> bool:
+    """Whether the hust batch takes the run's plant (not one with a valve dead time)."""
+    return float(spec["plant"].get("valves.dead_time", 0.0)) <= 0.0
+
+
+def _parts(items: Sequence[Mapping[str, Any]]) -> list[list[int]]:
+    """Indices of the runs per batch (one law, one case) and of the runs alone, the longest first (so that
+    the worker processes finish together)."""
+    groups: dict[tuple[str, str], list[int]] = {}
+    alone = []
+    for i, spec in enumerate(items):
+        if batchable(spec):
+            groups.setdefault((spec["controller"], spec["case"].name), []).append(i)
+        else:
+            alone.append([i])
+    parts = [*groups.values(), *alone]
+    return sorted(parts, key=lambda p: -len(p) * items[p[0]]["case"].duration_s)
+
+
+def _run_part(part: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The rows of runs of one law and one case, one batch (or the one run of a part of one)."""
+    if len(part) == 1 and not batchable(part[0]):
+        return [run_one(part[0])]
+    law, case = part[0]["controller"], part[0]["case"]
+    controllers = [make_controller(th.RIG, law) for _ in part]
+    period = controllers[0].spec.period_s  # the plant steps at the law's period, as tran2021_hust.simulate
+    overrides = [{"period": period, **spec["plant"]} for spec in part]
+    results = run_closed_loops(th.RIG, controllers, _references(case, overrides),
+                               n_periods=round(case.duration_s / period), plant_overrides=overrides)
+    return [_row(spec, th.metrics_of(result, case, period)) for spec, result in zip(part, results, strict=True)]
+
+
+def _references(case: th.Case, overrides: Sequence[Mapping[str, Any]]) -> list[Reference]:
+    """The case's reference on each plant's stroke (simulate's), one object per distinct stroke."""
+    nominal = load_hust_params().cylinder.stroke
+    strokes = [load_hust_params(overrides=dict(o)).cylinder.stroke if "cylinder.stroke" in o else nominal
+               for o in overrides]
+    built = {stroke: case.reference(stroke) for stroke in set(strokes)}
+    return [built[stroke] for stroke in strokes]
 
 
 def _values(runs: Sequence[Mapping[str, Any]], law: str, case: str, metric: str, magnitude: float,
