@@ -80,6 +80,21 @@ def test_mixed_laws_and_references_in_one_batch() -> None:
         assert_same(result, _single("hust", law, overrides, case, 500))
 
 
+def test_a_channel_the_sensors_lack_is_read_from_the_truth_as_run_closed_loop_reads_it() -> None:
+    """MSS on the measured velocity (an oracle study's law): hust's sensors give none, the truth does."""
+    overrides = {"velocity.estimator": "measured"}
+    plants = _plants()[:2]
+    laws = [make_controller("hust", "mss", overrides) for _ in plants]
+    assert "velocity" in [c.name for c in laws[0].spec.inputs]
+    results = run_closed_loops("hust", laws, STEP.reference(STROKE_M), n_periods=500, plant_overrides=plants,
+                               x0=None)
+    for result, o in zip(results, plants, strict=True):
+        built = Rig.build("hust", overrides=o)
+        single = run_closed_loop(built, make_controller("hust", "mss", overrides), STEP.reference(STROKE_M),
+                                 n_periods=500, x0=None)
+        assert_same(result, single)
+
+
 def test_zju_plants_equal_their_single_loops() -> None:
     """zju's timed sensors (a scripted position fault in one plant) and its batch's truth signals."""
     from plant_nodes.models.zju_batch import TRUTH_NAMES

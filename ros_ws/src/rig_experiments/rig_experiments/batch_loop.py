@@ -114,10 +114,11 @@ def run_closed_loops(rig: str, controllers: Sequence[ControlLaw], reference: Ref
 
     ``controllers`` holds one law instance per plant (never shared: each keeps its own state), all of one
     period, the rig's; ``plant_overrides`` one mapping of dotted plant parameters per plant (None: the
-    YAML's plant for all); ``reference`` one for all or one per plant. ``record_truth``,
-    ``record_signals``, ``x0`` and ``actuator`` as for :func:`~rig_experiments.closed_loop.run_closed_loop`
-    and :meth:`plant_nodes.rig.Rig.build`. ParameterError for an unsupported rig, timing or plant, no
-    controllers, lists of different lengths, mixed periods or a law reading a channel the rig lacks.
+    YAML's plant for all); ``reference`` one for all or one per plant; ``x0`` one position for all (or one
+    per plant; None: the model's default start). ``record_truth``, ``record_signals`` and ``actuator`` as
+    for :func:`~rig_experiments.closed_loop.run_closed_loop` and :meth:`plant_nodes.rig.Rig.build`.
+    ParameterError for an unsupported rig, timing or plant, no controllers, lists of different lengths, mixed
+    periods or a law reading a channel the rig lacks.
     """
     _check_arguments(rig, controllers, n_periods, actuator, on_diverged)
     n = len(controllers)
