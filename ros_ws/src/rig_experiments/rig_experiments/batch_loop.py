@@ -48,7 +48,7 @@ from plant_nodes.models.batch import check_batch_size
 from plant_nodes.rig import ACTUATORS, Actuator
 from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from rig_experiments.closed_loop import PERIOD_TOLERANCE_S, ClosedLoopResult
-from rig_experiments.gym_vector import BATCH_FORMS, _is_ideal
+from rig_experiments.gym_vector import BATCH_FORMS, is_ideal_timing
 
 LOOP_RIGS = ("hust", "zju")  # the rigs whose batch loop is checked against run_closed_loop, bit for bit
 OnDiverged = Literal["raise", "truncate"]
@@ -182,7 +182,7 @@ def _per_plant(overrides: Sequence[Mapping[str, Any]] | None, n: int, what: str)
 def _check_timing(rig: str, profile: str, io_timing: Mapping[str, Any] | None) -> None:
     """ParameterError unless the timing is the ideal one (the batch steps every plant a whole period)."""
     timing = load_io_timing(rig, None, dict(io_timing or {}), profile)
-    if not _is_ideal(timing):
+    if not is_ideal_timing(timing):
         raise ParameterError(f"run_closed_loops: the batch runs the ideal I/O timing only, got profile '{profile}' "
                              f"(clock {timing.clock}, sample_offset {timing.sample_offset}, command_delay "
                              f"{timing.command_delay}, jitter {timing.jitter}); run run_closed_loop per plant")

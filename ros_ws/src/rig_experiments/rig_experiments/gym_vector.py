@@ -121,10 +121,12 @@ def _plant_params(rig: str, overrides: tuple[tuple[str, Any], ...]) -> Any:
 @cache
 def _timing_is_ideal(rig: str, profile: str, io_timing: tuple[tuple[str, Any], ...]) -> bool:
     """Whether ``rig``'s I/O timing of ``profile`` with ``io_timing`` overrides is the ideal one (cached)."""
-    return _is_ideal(load_io_timing(rig, None, dict(io_timing), profile))
+    return is_ideal_timing(load_io_timing(rig, None, dict(io_timing), profile))
 
 
-def _is_ideal(timing: IoTimingParams) -> bool:
+def is_ideal_timing(timing: IoTimingParams) -> bool:
+    """The papers' ideal sampled system, the only timing a batch reproduces: exact ticks, the sample at the
+    tick, the command applied at once, no jitter (a batch steps every plant by whole periods together)."""
     return (timing.clock == "hardware" and timing.sample_offset == 0.0 and timing.command_delay == 0.0
             and timing.jitter == "none")
 
@@ -332,4 +334,4 @@ def make_vector_env(num_envs: int, rig: str = "hust", **kwargs: Any) -> RigVecto
     return RigVectorEnv(rig, num_envs, **kwargs)
 
 
-__all__ = ["BATCH_FORMS", "BATCH_RIGS", "BatchForm", "RigVectorEnv", "make_vector_env"]
+__all__ = ["BATCH_FORMS", "BATCH_RIGS", "BatchForm", "RigVectorEnv", "is_ideal_timing", "make_vector_env"]
