@@ -214,15 +214,9 @@ def measure_arm(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     plants = arm_plant_params(max(sizes))
     period = plants[0].period
     n = round(seconds / period)
-    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: arm_single_loop(plants[0], m))}
-    for size in sizes:
-        cases[f"batch_{size}"] = (size, lambda m, s=size: arm_batch_loop(plants[:s], m))
+    cases = loop_cases(lambda m: arm_single_loop(plants[0], m), lambda s, m: arm_batch_loop(plants[:s], m), sizes)
     add_vector_cases(cases, "two_link", sizes, arm_law)
-    best = best_rounds(cases, rounds, n)
-    out: dict[str, object] = {"rig": "two_link", "method": "rk4", "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return rig_figures("two_link", "rk4", cases, rounds, n, period)
 
 
 def hub_plant_params(n: int) -> list[SandiaParams]:
@@ -266,15 +260,9 @@ def measure_hub(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     plants = hub_plant_params(max(sizes))
     period = plants[0].period
     n = round(seconds / period)
-    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: hub_single_loop(plants[0], m))}
-    for size in sizes:
-        cases[f"batch_{size}"] = (size, lambda m, s=size: hub_batch_loop(plants[:s], m))
+    cases = loop_cases(lambda m: hub_single_loop(plants[0], m), lambda s, m: hub_batch_loop(plants[:s], m), sizes)
     add_vector_cases(cases, "sandia", sizes, hub_law)
-    best = best_rounds(cases, rounds, n)
-    out: dict[str, object] = {"rig": "sandia", "method": "rk4", "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return rig_figures("sandia", "rk4", cases, rounds, n, period)
 
 
 def hub_law(observation: np.ndarray) -> np.ndarray:
@@ -347,6 +335,25 @@ def add_vector_cases(cases: dict[str, tuple[int, Callable[[int], float]]], rig: 
         cases[f"vector_{size}"] = (size, lambda m, v=vector: env_loop(v, m, law))
 
 
+def loop_cases(single: Callable[[int], float], batch: Callable[[int, int], float],
+               sizes: list[int]) -> dict[str, tuple[int, Callable[[int], float]]]:
+    """``single`` (periods -> seconds) and ``batch_N`` (plants, periods -> seconds) for every size."""
+    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, single)}
+    for size in sizes:
+        cases[f"batch_{size}"] = (size, lambda m, s=size: batch(s, m))
+    return cases
+
+
+def rig_figures(rig: str, method: str, cases: dict[str, tuple[int, Callable[[int], float]]], rounds: int, n: int,
+                period: float) -> dict[str, object]:
+    """The cases alternated round by round, the best round of each as figures."""
+    best = best_rounds(cases, rounds, n)
+    out: dict[str, object] = {"rig": rig, "method": method, "periods": n, "period_s": period}
+    for name, (size, _run) in cases.items():
+        out[name] = figures(best[name], size, n, period)
+    return out
+
+
 def best_rounds(cases: dict[str, tuple[int, Callable[[int], float]]], rounds: int, n: int) -> dict[str, float]:
     """Each case warmed up, then run for ``n`` periods in ``rounds`` alternated rounds; its best seconds."""
     for _size, run in cases.values():
@@ -364,16 +371,10 @@ def measure_zju(seconds: float, rounds: int, sizes: list[int]) -> dict[str, obje
     period = plants[0].period
     n = round(seconds / period)
     r = reference(period, n, ZJU_SINE)
-    cases: dict[str, tuple[int, Callable[[int], float]]] = {
-        "single": (1, lambda m: zju_single_loop(plants[0], r[:m + 1]))}
-    for size in sizes:
-        cases[f"batch_{size}"] = (size, lambda m, s=size: zju_batch_loop(plants[:s], r[:m + 1]))
+    cases = loop_cases(lambda m: zju_single_loop(plants[0], r[:m + 1]),
+                       lambda s, m: zju_batch_loop(plants[:s], r[:m + 1]), sizes)
     add_vector_cases(cases, "zju", sizes, zju_law)
-    best = best_rounds(cases, rounds, n)
-    out: dict[str, object] = {"rig": "zju", "method": "rk4", "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return rig_figures("zju", "rk4", cases, rounds, n, period)
 
 
 # ---- press (issue 20 item 2) ----------------------------------------------------------------------
@@ -421,17 +422,11 @@ def measure_press(seconds: float, rounds: int, sizes: list[int]) -> dict[str, ob
     plants = press_plant_params(max(sizes))
     period = plants[0].period
     n = round(seconds / period)
-    cases: dict[str, tuple[int, Callable[[int], float]]] = {"single": (1, lambda m: press_single_loop(plants[0], m))}
-    for size in sizes:
-        cases[f"batch_{size}"] = (size, lambda m, s=size: press_batch_loop(plants[:s], m))
+    cases = loop_cases(lambda m: press_single_loop(plants[0], m), lambda s, m: press_batch_loop(plants[:s], m), sizes)
     gain = press_gain(load_press_params())  # the nominal frame mass: the mismatch scenario does not draw it
     # observation [acc_upper, acc_lower, excitation_force, reference...]
     add_vector_cases(cases, "press", sizes, lambda observation: -gain * observation[:, 0:1])
-    best = best_rounds(cases, rounds, n)
-    out: dict[str, object] = {"rig": "press", "method": "exact", "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return rig_figures("press", "exact", cases, rounds, n, period)
 # ---- end of press ---------------------------------------------------------------------------------
 
 
@@ -506,17 +501,11 @@ def measure_autarep(seconds: float, rounds: int, sizes: list[int]) -> dict[str, 
     period = plants[0].period
     n = round(seconds / period)
     target = joint_target(load_autarep_params())
-    cases: dict[str, tuple[int, Callable[[int], float]]] = {
-        "single": (1, lambda m: autarep_single_loop(plants[0], target, m))}
-    for size in sizes:
-        cases[f"batch_{size}"] = (size, lambda m, s=size: autarep_batch_loop(plants[:s], target, m))
+    cases = loop_cases(lambda m: autarep_single_loop(plants[0], target, m),
+                       lambda s, m: autarep_batch_loop(plants[:s], target, m), sizes)
     for size in sizes:  # a law per vector env: the derivative keeps its previous readings
         add_vector_cases(cases, "autarep", [size], JointPd(target, period).on_observation)
-    best = best_rounds(cases, rounds, n)
-    out: dict[str, object] = {"rig": "autarep", "method": "rk4", "periods": n, "period_s": period}
-    for name, (size, _run) in cases.items():
-        out[name] = figures(best[name], size, n, period)
-    return out
+    return rig_figures("autarep", "rk4", cases, rounds, n, period)
 # ---- end of autarep -------------------------------------------------------------------------------
 
 
