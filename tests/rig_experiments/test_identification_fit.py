@@ -14,6 +14,7 @@ from msgs_bridge.errors import ParameterError
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import Estimate, IdentificationParams, load_identification_params
 from rig_experiments.identification.identify import with_command_delay
+from rig_experiments.identification.validation import NOISE_SEED_OFFSET, sensor_seeds
 from tests.rig_experiments.identification_support import CONFIG
 
 TRUE = {"a": 2.0, "b": 3.0}
@@ -138,3 +139,10 @@ def test_a_malformed_calibration_section_is_refused(tmp_path, calibration: dict,
     path.write_text(yaml.safe_dump(document))
     with pytest.raises(ParameterError, match=expected.replace("[", r"\[").replace("]", r"\]")):
         load_identification_params("hust", path)
+
+
+def test_both_runs_of_a_rig_draw_keep_its_sensors_and_a_mismatch_draws_other_run_has_other_noise() -> None:
+    """The rig scenario's calibration errors belong to the rig: the validation's other run must read through the
+    same sensors (the emulator seeds a sensor set's calibration and noise together)."""
+    assert sensor_seeds("hust", 5, "rig") == ({"sensors.seed": 5}, {"sensors.seed": 5})
+    assert sensor_seeds("hust", 5, "mismatch") == ({}, {"sensors.seed": 5 + NOISE_SEED_OFFSET})
