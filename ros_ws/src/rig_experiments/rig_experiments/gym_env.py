@@ -46,7 +46,8 @@ from rig_experiments.closed_loop import PERIOD_TOLERANCE_S
 
 ENV_ID = "servo_rigs/{rig}-v0"
 SEED_LIMIT = 2**31  # a seed drawn by the environment's own generator (reset without a seed) is below this
-NOISE_OVERRIDES = ("sensors.noise", "sensors.calibration_error")  # sensor_noise turns on those the rig has
+NOISE_OVERRIDES = ("sensors.noise", "sensors.acceleration_noise", "sensors.reference_noise",  # the press names its two
+                   "sensors.calibration_error")  # sensor_noise turns on those the rig has
 SENSOR_SEED = "sensors.seed"
 VECTOR_ENTRY_POINTS = {rig: "rig_experiments.gym_vector:make_vector_env"
                        for rig in ("hust", "zju", "two_link", "press", "sandia", "autarep")}  # with a batch form
