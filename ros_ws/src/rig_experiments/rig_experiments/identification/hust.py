@@ -40,6 +40,7 @@ class HustPredictor(ShootingPredictor):
     CHANNELS = CHANNELS
     SCALE_OF = SCALE_OF
     ORDERED = (("static_force", "coulomb_force"),)  # per direction, Fst >= Fcl (Tran 2021 Eq. 8)
+    CALIBRATABLE = CHANNELS  # three analog sensors (plant_nodes.sensors.hust)
 
     @classmethod
     def starting_params(cls, overrides: Mapping[str, Any]) -> HustParams:

@@ -188,7 +188,8 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
         for label, values in (("start", start), ("identified", result.values)):
             # each model with its own best window starts (the fit's own on the fitted bag)
             same = rec is recording and label == "identified"
-            starts = p.nodes_of(fitted_starts if same else fitting.fit_nuisance(p.problem(values), values, params))
+            starts = p.nodes_of(fitted_starts if same else fitting.fit_nuisance(p.problem(values), values, params),
+                                values)
             predictions.append(Prediction(label, str(rec.path), rec.t, p.measured, p.predict(values, starts),
                                           p.predicted, p.CHANNELS, params.window_samples))
     notes += [f"{e.name} is not identifiable from this bag: its {result.confidence:.0%} interval half-width "

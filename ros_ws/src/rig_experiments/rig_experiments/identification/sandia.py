@@ -45,8 +45,9 @@ import numpy as np
 from scipy import signal
 
 from msgs_bridge.interfaces import RigInterface
-from msgs_bridge.params import load_parameters, param, positive
+from msgs_bridge.params import from_mapping, load_parameters, param, positive
 from plant_nodes.models.sandia import SandiaModel, SandiaParams, load_sandia_params, matrices_of
+from plant_nodes.sensors.sandia import analog_bank
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, default_config
 from rig_experiments.identification.data import IdentificationInputError, Recording, refuse_if_short
@@ -54,6 +55,9 @@ from rig_experiments.identification.shooting import ShootingPredictor
 
 SETTINGS_NODE = "sandia_beam_identification"
 CHANNELS = ("hub_angle", "hub_velocity", "accel_tangential")
+CHANNEL_UNITS = {"hub_angle": "rad", "hub_velocity": "rad/s", "accel_tangential": "m/s^2"}
+ANALOG_CHANNEL_OF = {"hub_velocity": "tachometer", "accel_tangential": "accel_tangential"}  # the sensors' names
+ANALOG_ORDER = ("tachometer", "accel_tangential", "accel_radial")  # plant_nodes.sensors.sandia.analog_bank's
 SCALE_OF = {c: c for c in CHANNELS}  # each channel's field of BeamScales
 TIP_SPECIFIC_FORCE = 6  # index of the tangential specific force in SandiaModel.tip's output
 LINEARISATION_STEP = 1e-7  # state step of the finite-difference linearisation at rest (the model is smooth there)
@@ -115,6 +119,7 @@ class SandiaPredictor(ShootingPredictor):
     RIG = "sandia"
     CHANNELS = CHANNELS
     SCALE_OF = SCALE_OF
+    CALIBRATABLE = tuple(ANALOG_CHANNEL_OF)  # the tachometer and the accelerometer; the encoder counts
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         self.settings = load_beam_settings()
@@ -164,6 +169,27 @@ class SandiaPredictor(ShootingPredictor):
 
     def initial_velocity(self) -> np.ndarray:
         return self.recording.channel("hub_velocity").copy()
+
+    def channel_unit(self, channel: str) -> str:
+        return CHANNEL_UNITS[channel]
+
+    def calibration_reference(self, channel: str) -> float:
+        """The bottom of the analog channel's range, where the emulator's gain error reads true (the tachometer's
+        -20 rad/s, the accelerometer's -10 g: plant_nodes.sensors.analog); the encoder has no calibration."""
+        sensors = load_sandia_params(overrides=self.start_base or None).sensors
+        return float(getattr(sensors, ANALOG_CHANNEL_OF[channel]).range_low)
+
+    @classmethod
+    def true_calibration(cls, plant_parameters: Mapping[str, Any]) -> dict[str, float]:
+        """The calibration the emulator drew for a run's tachometer and tangential accelerometer (0 when off)."""
+        plant = from_mapping(SandiaParams, plant_parameters)
+        bank = analog_bank(plant.sensors, np.random.default_rng(plant.sensors.seed))
+        out = {}
+        for channel, name in ANALOG_CHANNEL_OF.items():
+            i = ANALOG_ORDER.index(name)
+            out[f"calibration.{channel}.offset"] = float(bank.offset[i])
+            out[f"calibration.{channel}.gain"] = float(bank.gain_error[i])
+        return out
 
     @classmethod
     def check_excitation(cls, recording: Recording, interface: RigInterface, params: IdentificationParams) -> None:

@@ -64,6 +64,9 @@ class ShootingPredictor(ABC):
     # what the validation on drawn plants found wrong with the rig's estimates or intervals: every fit of the
     # rig says it (its notes, report and estimates.yaml), so that no one takes the intervals at their word
     CAVEATS: ClassVar[tuple[str, ...]] = ()
+    # the channels whose sensor calibration (offset, gain error) the rig's predictor can fit: it knows their
+    # reference (:meth:`calibration_reference`) and the validation their drawn errors (:meth:`true_calibration`)
+    CALIBRATABLE: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, recording: Recording, base: Mapping[str, Any], params: IdentificationParams) -> None:
         missing = [c for c in self.CHANNELS if c not in recording.channels]
@@ -85,15 +88,15 @@ class ShootingPredictor(ABC):
 
     @classmethod
     def check_calibration(cls, params: IdentificationParams) -> None:
-        """ParameterError for a calibrated channel this rig does not predict, or one that is a window-start node
-        (its node residual is taken against the raw reading: not supported)."""
+        """ParameterError for a calibrated channel this rig does not predict, or whose sensor's calibration it
+        does not model (:attr:`CALIBRATABLE`)."""
         for channel in params.calibration.channels:
             if channel not in cls.CHANNELS:
                 raise ParameterError(f"calibration.channels: {cls.RIG} predicts {list(cls.CHANNELS)}, not "
                                      f"'{channel}'")
-            if channel in cls.NODES:
-                raise ParameterError(f"calibration.channels: {cls.RIG}'s '{channel}' starts every window (a node), "
-                                     "and its calibration cannot be fitted yet")
+            if channel not in cls.CALIBRATABLE:
+                raise ParameterError(f"calibration.channels: {cls.RIG} cannot fit the calibration of '{channel}' "
+                                     f"(it can for: {', '.join(cls.CALIBRATABLE) or 'none of its channels'})")
 
     def calibration_reference(self, channel: str) -> float:
         """The value where ``channel``'s gain error reads true (the bottom of its measuring range, in the
@@ -133,6 +136,14 @@ class ShootingPredictor(ABC):
             offsets[i] = values.get(f"{CALIBRATION_PREFIX}{channel}.offset", 0.0)
             gains[i] = values.get(f"{CALIBRATION_PREFIX}{channel}.gain", 0.0)
         return plant, offsets, gains
+
+    def readings(self, values: Mapping[str, float] | None) -> np.ndarray:
+        """The measured ``CHANNELS`` as the model should see them under the calibration of ``values`` (None or no
+        calibration: the readings themselves)."""
+        if values is None or not self.params.calibration.channels:
+            return self.measured
+        _plant, offsets, gains = self.split(values)
+        return self.true_values(self.measured, offsets, gains)
 
     def _references(self) -> np.ndarray:
         return np.array([self.calibration_reference(c) if c in self.params.calibration.channels else 0.0
@@ -194,9 +205,10 @@ class ShootingPredictor(ABC):
         """(windows, NODES) first guess of the node variables: the readings, or the unmeasured nodes' guess
         for the parameter ``values`` (None: the starting ones)."""
         guess = np.empty((self.windows, len(self.NODES)))
+        readings = self.readings(values)
         for i, name in enumerate(self.NODES):
             if name in self.CHANNELS:
-                guess[:, i] = self.measured[self.starts, self.CHANNELS.index(name)]
+                guess[:, i] = readings[self.starts, self.CHANNELS.index(name)]
             else:
                 guess[:, i] = self.unmeasured_node(name, values)[0][self.starts]
         return guess
@@ -222,23 +234,27 @@ class ShootingPredictor(ABC):
                 _, low[:, i], high[:, i] = self.unmeasured_node(name)
         return low, high
 
-    def _node_units(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per NODES entry, the fit variable's origin and unit: (reading, scale) measured, (0, 1) not."""
+    def _node_units(self, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Per NODES entry, the fit variable's origin and unit: (reading, scale) measured, (0, 1) not. The
+        reading is taken through the calibration of ``values`` (:meth:`readings`), so that a measured node's
+        residual, its variable, is the node against what the sensor says under that calibration."""
         origin = np.zeros(self.node_guess.shape)
         unit = np.ones(len(self.NODES))
+        readings = self.readings(values)
         for i in self.measured_nodes:
-            origin[:, i] = self.node_guess[:, i]
+            origin[:, i] = readings[self.starts, self.CHANNELS.index(self.NODES[i])]
             unit[i] = self.scale_of(self.NODES[i])
         return origin, unit
 
-    def fit_variables(self, nodes: np.ndarray) -> np.ndarray:
-        """The fit's flat node variables of physical ``nodes`` (windows, NODES)."""
-        origin, unit = self._node_units()
+    def fit_variables(self, nodes: np.ndarray, values: Mapping[str, float] | None = None) -> np.ndarray:
+        """The fit's flat node variables of physical ``nodes`` (windows, NODES) under ``values``' calibration."""
+        origin, unit = self._node_units(values)
         return ((np.asarray(nodes, dtype=float).reshape(origin.shape) - origin) / unit).ravel()
 
-    def nodes_of(self, variables: np.ndarray) -> np.ndarray:
-        """Physical (windows, NODES) node values of the fit's flat node ``variables``."""
-        origin, unit = self._node_units()
+    def nodes_of(self, variables: np.ndarray, values: Mapping[str, float] | None = None) -> np.ndarray:
+        """Physical (windows, NODES) node values of the fit's flat node ``variables`` under ``values``'
+        calibration."""
+        origin, unit = self._node_units(values)
         return origin + np.asarray(variables, dtype=float).reshape(origin.shape) * unit
 
     def scale_of(self, channel: str) -> float:
@@ -276,13 +292,14 @@ class ShootingPredictor(ABC):
                                     len(self.CHANNELS) + np.repeat(np.arange(len(measured_nodes)), windows)])
 
         def residuals(values: dict[str, float], variables: np.ndarray) -> np.ndarray:
-            predicted = ((self.predict(values, self.nodes_of(variables)) - self.measured)[mask] / scales).T.ravel()
+            nodes = self.nodes_of(variables, values)
+            predicted = ((self.predict(values, nodes) - self.measured)[mask] / scales).T.ravel()
             return np.concatenate([predicted, variables.reshape(windows, m)[:, measured_nodes].T.ravel()])
 
         low, high = self.node_bounds()
         guess = self.node_guess if values is None else self._node_guess(values)
         known = tuple(range(len(self.CHANNELS), len(self.CHANNELS) + len(measured_nodes)))
-        return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(guess), low.ravel(),
+        return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(guess, values), low.ravel(),
                                high.ravel(), pattern, known)
 
     def predict(self, values: Mapping[str, float], nodes: np.ndarray) -> np.ndarray:
