@@ -130,14 +130,28 @@ def simulate(controller: str, row: Row, duration_s: float, *, fault_step_m: floa
     load-mass factor multiplies the row's mass, and its I/O timing profile replaces ``timing``.
     """
     law = make_controller(RIG, controller, overrides)
-    drawn, mass = scenario_overrides(plant_scenario, row.mass_kg)
-    if plant_scenario is not None and plant_scenario.io_timing_profile == "rig":
-        timing = "rig"
-    rig = Rig.build(RIG, overrides={**drawn, "period": law.spec.period_s, "load.mass": mass,  # at the law's period
-                                    "sensors.position_fault_step": fault_step_m, **SCENARIOS[scenario],
-                                    **(plant_overrides or {})}, io_timing_profile=timing)
+    rig = Rig.build(RIG, overrides=plant_of(row, law.spec.period_s, fault_step_m=fault_step_m, scenario=scenario,
+                                            plant_overrides=plant_overrides, plant_scenario=plant_scenario),
+                    io_timing_profile=timing_of(timing, plant_scenario))
     n = round(duration_s / law.spec.period_s)
     return run_closed_loop(rig, law, row.reference(), n_periods=n, x0=row.start_m, record_truth=record_truth)
+
+
+def plant_of(row: Row, period_s: float, *, fault_step_m: float = 0.0, scenario: str = "ideal",
+             plant_overrides: Mapping[str, Any] | None = None,
+             plant_scenario: ScenarioDraw | None = None) -> dict[str, Any]:
+    """The dotted plant overrides :func:`simulate` builds its rig with (its arguments of the same names): the
+    draw's, the law's period, the row's mass (times the draw's factor), the fault, the scenario's options."""
+    drawn, mass = scenario_overrides(plant_scenario, row.mass_kg)
+    return {**drawn, "period": period_s, "load.mass": mass,  # at the law's period
+            "sensors.position_fault_step": fault_step_m, **SCENARIOS[scenario], **(plant_overrides or {})}
+
+
+def timing_of(timing: str, plant_scenario: ScenarioDraw | None) -> str:
+    """The I/O-timing profile :func:`simulate` runs: ``timing``, or ``rig`` if the drawn plant asks for it."""
+    if plant_scenario is not None and plant_scenario.io_timing_profile == "rig":
+        return "rig"
+    return timing
 
 
 def scenario_overrides(draw: ScenarioDraw | None, row_mass_kg: float) -> tuple[dict[str, Any], float]:
