@@ -4,6 +4,8 @@ Draws the plant from the ``mismatch`` (or ``rig``) scenario of plant_nodes/confi
 each ``--scales`` value (0 = nominal, 1 = the cited ranges) under ``--seeds`` seeds, runs C1 and C2
 on each draw for two rows of Table 2 (0.125 sin(pi t) with 1.88 kg and 5.04 kg), and writes
 robustness.json, robustness.md and robustness.png to ``--out`` (docs/zju.md "## Under plant mismatch").
+The draws of a controller and a row run as one batch of plants (``--per-run``: one run at a time; the
+same rows; the ``rig`` scenario's runs, with the DS1103's delay, always go one at a time).
 
     .venv/bin/python scripts/zju_robustness.py --out docs/figures/zju_robustness
     .venv/bin/python scripts/zju_robustness.py --short --out /tmp/zju_robustness
@@ -30,6 +32,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--scales", type=scales, default=None, help="mismatch scales, comma-separated")
     parser.add_argument("--seeds", type=positive_int, default=None, help="draws per scale (scale 0 runs once)")
     parser.add_argument("--scenario", default="mismatch", choices=("mismatch", "rig"), help="the drawn plant")
+    parser.add_argument("--per-run", action="store_true",
+                        help="one closed loop per run instead of the draws of a controller and a row as one batch")
     args = parser.parse_args(argv)
     config = SHORT if args.short else StudyConfig()
     config = dataclasses.replace(config, scenario=args.scenario,
@@ -46,7 +50,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{case['row']:30s} scale {case['scale']:<4g} seed {case['seed']} {case['controller']}: "
               f"e1M {case['e1M_m'] * 1e3:6.2f} mm  e1rms {case['e1rms_m'] * 1e3:6.3f} mm", flush=True)
 
-    print(write(run_study(config, report), config, args.out))
+    print(write(run_study(config, report, batched=not args.per_run), config, args.out))
     return 0
 
 

@@ -2,11 +2,14 @@
 
 The full grid is the script's job (docs/zju.md "## Under plant mismatch"); here the short grid checks
 that the study runs each draw on both controllers, that scale 0 is the nominal plant of Table 2, that
-the RLSE estimates are set beside the drawn plant's truth, and the script's errors.
+the RLSE estimates are set beside the drawn plant's truth, that the batched study (the draws of a
+controller and a row as one batch) gives the per-run path's rows, and the script's errors.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 import json
 import runpy
 import subprocess
@@ -16,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from plant_nodes.scenarios import draw_scenario
+from rig_experiments.studies import meng2014_robustness as mr
 from rig_experiments.studies.meng2014_robustness import SHORT, run_case, run_study, summary, true_theta
 from rig_experiments.studies.meng2014_zju import ROWS, run_row
 
@@ -60,10 +64,37 @@ def test_the_estimates_are_set_beside_the_drawn_plants_truth() -> None:
     assert heavy["plant"]["load.mass"] == pytest.approx(5.04 * factor, rel=1e-12)  # the load row keeps its load
 
 
+def test_batched_study_rows_equal_the_per_run_path() -> None:
+    """Both rows, the nominal plant and three draws at scale 2 (each controller and row one batch of four
+    plants): every row's figures and estimates equal the per-run path's, bit for bit, in its order."""
+    config = dataclasses.replace(SHORT, scales=(0.0, 2.0), seeds=3, rows=(ROWS[1], ROWS[4]), duration_s=1.0,
+                                 window_s=0.5)
+    reported: list[dict] = []
+    batched = run_study(config, reported.append)
+    per_run = run_study(config, batched=False)
+    assert [(c["row"], c["scale"], c["seed"], c["controller"]) for c in batched] == [
+        (r.row.name, r.scale, r.seed, r.controller) for r in mr.runs(config)]
+    for b, p in zip(batched, per_run, strict=True):  # row by row: a plant given another's draw shows here
+        assert json.dumps(b) == json.dumps(p), (b["row"], b["scale"], b["seed"], b["controller"])
+    assert len({c["e1rms_m"] for c in batched}) == len(batched)  # every run differs, so a swap would show
+    assert reported == batched  # on_case in the study's order
+    assert inspect.signature(run_study).parameters["batched"].default is True
+
+
+def test_the_rig_scenarios_draws_run_one_at_a_time() -> None:
+    """The rig scenario's DS1103 delay is not the batch's ideal timing: those runs take the per-run path."""
+    assert not mr.batchable(draw_scenario("zju", "rig", seed=0, scale=1.0))
+    assert mr.batchable(draw_scenario("zju", "mismatch", seed=0, scale=1.0))
+    config = dataclasses.replace(SHORT, scales=(1.0,), scenario="rig", duration_s=0.3, window_s=0.1)
+    assert json.dumps(run_study(config)) == json.dumps(run_study(config, batched=False))
+
+
 def test_the_script_writes_the_study(tmp_path: Path) -> None:
     main = runpy.run_path(str(SCRIPT))["main"]
     assert main(["--short", "--scales", "0,0.5", "--out", str(tmp_path)]) == 0
     document = json.loads((tmp_path / "robustness.json").read_text())
+    assert main(["--short", "--scales", "0,0.5", "--per-run", "--out", str(tmp_path / "per_run")]) == 0
+    assert json.loads((tmp_path / "per_run" / "robustness.json").read_text()) == document
     assert [r["scale"] for r in document["summary"]] == [0.0, 0.5]
     assert (tmp_path / "robustness.png").stat().st_size > 0
     assert (tmp_path / "robustness_estimates.png").stat().st_size > 0

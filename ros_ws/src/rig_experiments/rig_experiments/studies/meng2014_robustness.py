@@ -11,22 +11,41 @@ load change ("without any controller retuning", §5.4). Figures are e1M and e1rm
 ``window_s`` of each run, as in Table 2; the RLSE's final estimates are kept beside the plant's
 true values (theta1 = sigma0, theta2 = sigma1, theta3 = sigma1 + sigma2, theta4 = -FL: Eq. 10 adds
 theta4 to the force, the plant's FL opposes +x).
+
+:func:`run_study` runs the draws of one controller and one row together (every scale and seed), as the
+plants of one batch (:func:`rig_experiments.batch_loop.run_closed_loops`: one compiled call per period for
+the plants, the laws in a loop), each plant built as :func:`meng2014_zju.simulate` builds it
+(:func:`meng2014_zju.plant_of`); every row equals the per-run path's (``batched=False``: one
+:func:`run_case` per run), bit for bit (tests/rig_experiments/studies/test_meng2014_robustness.py). A run
+on a draw whose timing the batch does not step (the ``rig`` scenario's DS1103 delay) goes the per-run path.
 """
 
 from __future__ import annotations
 
 import json
 import statistics
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from controller_nodes.registry import make_controller
 from plant_nodes.models.zju import load_zju_params
-from plant_nodes.scenarios import draw_scenario
-from rig_experiments.studies.meng2014_zju import ROWS, Row, errors, scenario_overrides, simulate
+from plant_nodes.scenarios import ScenarioDraw, draw_scenario
+from rig_experiments.batch_loop import run_closed_loops
+from rig_experiments.closed_loop import ClosedLoopResult
+from rig_experiments.studies.meng2014_zju import (
+    RIG,
+    ROWS,
+    Row,
+    errors,
+    plant_of,
+    scenario_overrides,
+    simulate,
+    timing_of,
+)
 
 CONTROLLERS = ("c1", "c2")
 THETAS = ("theta1", "theta2", "theta3", "theta4")
@@ -63,27 +82,110 @@ def true_theta(values: dict[str, float]) -> dict[str, float]:
 
 def run_case(controller: str, row: Row, scale: float, seed: int, config: StudyConfig) -> dict[str, Any]:
     """One controller on one drawn plant: e1M, e1rms (m) and the RLSE's final estimates against the truth."""
-    draw = draw_scenario("zju", config.scenario, seed=seed, scale=scale)
+    draw = _draw(scale, seed, config)
     result = simulate(controller, row, config.duration_s, record_truth=False, plant_scenario=draw)
-    e_max, e_rms = errors(result, config.window_s, float(result.t[1] - result.t[0]))
     estimates = {name: float(result.signals[name][-1]) for name in THETAS if name in result.signals}
-    plant = {**draw.values, "load.mass": scenario_overrides(draw, row.mass_kg)[1]}  # the row's mass, scaled
-    return {"controller": controller, "row": row.name, "scale": scale, "seed": seed, "e1M_m": e_max,
-            "e1rms_m": e_rms, "theta_final": estimates, "theta_true": true_theta(draw.values), "plant": plant}
+    return _case(Run(controller, row, scale, seed), draw, result, estimates, config)
 
 
-def run_study(config: StudyConfig, on_case: Callable[[dict[str, Any]], None] | None = None) -> list[dict[str, Any]]:
-    """Every (row, scale, seed) draw with both controllers; scale 0 is the nominal plant (one seed)."""
-    cases = []
-    for row in config.rows:
-        for scale in config.scales:
-            for seed in range(1 if scale == 0.0 else config.seeds):
-                for controller in CONTROLLERS:
-                    case = run_case(controller, row, scale, seed, config)
-                    cases.append(case)
-                    if on_case is not None:
-                        on_case(case)
-    return cases
+@dataclass(frozen=True)
+class Run:
+    """One run of the study: a controller on a row's reference and the plant drawn at (scale, seed)."""
+
+    controller: str
+    row: Row
+    scale: float
+    seed: int
+
+
+def runs(config: StudyConfig) -> list[Run]:
+    """Every run, in the study's order: row, scale, seed, controller; scale 0 is the nominal plant (one seed)."""
+    return [Run(controller, row, scale, seed) for row in config.rows for scale in config.scales
+            for seed in range(1 if scale == 0.0 else config.seeds) for controller in CONTROLLERS]
+
+
+def batchable(draw: ScenarioDraw) -> bool:
+    """Whether the zju batch loop takes a run on this draw: simulate's timing for it is the ideal one (the
+    ``rig`` scenario's draws run the DS1103's one-sample delay, which the batch does not step)."""
+    return timing_of("ideal", draw) == "ideal"
+
+
+def run_study(config: StudyConfig, on_case: Callable[[dict[str, Any]], None] | None = None,
+              batched: bool = True) -> list[dict[str, Any]]:
+    """Every run's row (:func:`run_case`'s, in :func:`runs`' order). ``batched``: the draws of one controller
+    and one row as the plants of one batch (:func:`rig_experiments.batch_loop.run_closed_loops`), the same
+    rows; False, or a draw the batch cannot take: one :func:`run_case` a run. ``on_case`` gets each row in
+    that order, as soon as it and the rows before it are done."""
+    items = runs(config)
+    draws = {(r.scale, r.seed): _draw(r.scale, r.seed, config) for r in items}
+    rows: dict[int, dict[str, Any]] = {}
+    reported = 0
+    for part, as_batch in _parts(items, draws, batched):
+        run_part = _run_batch if as_batch else _run_alone
+        rows.update(zip(part, run_part([items[i] for i in part], draws, config), strict=True))
+        while reported in rows:
+            if on_case is not None:
+                on_case(rows[reported])
+            reported += 1
+    return [rows[i] for i in range(len(items))]
+
+
+def _draw(scale: float, seed: int, config: StudyConfig) -> ScenarioDraw:
+    return draw_scenario("zju", config.scenario, seed=seed, scale=scale)
+
+
+def _parts(items: Sequence[Run], draws: Mapping[tuple[float, int], ScenarioDraw],
+           batched: bool) -> list[tuple[list[int], bool]]:
+    """Indices of the runs per batch (one controller, one row: every scale and seed; True) and of each run
+    alone (False), in the order of their first run."""
+    groups: dict[tuple[str, str], list[int]] = {}
+    alone = []
+    for i, r in enumerate(items):
+        if batched and batchable(draws[(r.scale, r.seed)]):
+            groups.setdefault((r.controller, r.row.name), []).append(i)
+        else:
+            alone.append([i])
+    parts = [(part, True) for part in groups.values()] + [(part, False) for part in alone]
+    return sorted(parts, key=lambda part: part[0][0])
+
+
+def _run_alone(part: Sequence[Run], draws: Mapping[tuple[float, int], ScenarioDraw],
+               config: StudyConfig) -> list[dict[str, Any]]:
+    """The row of a part's one run, by :func:`run_case` (simulate)."""
+    (run,) = part
+    return [run_case(run.controller, run.row, run.scale, run.seed, config)]
+
+
+def _run_batch(part: Sequence[Run], draws: Mapping[tuple[float, int], ScenarioDraw],
+               config: StudyConfig) -> list[dict[str, Any]]:
+    """The rows of runs of one controller and one row, their plants one batch; each run as simulate runs it
+    (the same plant overrides, period, start and reference), the signals not recorded."""
+    first = part[0]
+    laws = [make_controller(RIG, first.controller) for _ in part]
+    period = laws[0].spec.period_s  # the plant steps at the law's period, as simulate has it
+    plants = [draws[(r.scale, r.seed)] for r in part]
+    results = run_closed_loops(RIG, laws, first.row.reference(), n_periods=round(config.duration_s / period),
+                               plant_overrides=[plant_of(first.row, period, plant_scenario=d) for d in plants],
+                               x0=first.row.start_m, record_truth=False, record_signals=False)
+    return [_case(r, d, result, _final_estimates(law), config)
+            for r, d, result, law in zip(part, plants, results, laws, strict=True)]
+
+
+def _final_estimates(law: Any) -> dict[str, float]:
+    """The law's last signals' theta1..theta4: what a run's recorded signals end with. The batch does not
+    record the signals (22 a period per plant), only these are kept."""
+    signals = getattr(law, "signals", {})
+    return {name: float(signals[name]) for name in THETAS if name in signals}
+
+
+def _case(run: Run, draw: ScenarioDraw, result: ClosedLoopResult, estimates: dict[str, float],
+          config: StudyConfig) -> dict[str, Any]:
+    """A run's row: e1M and e1rms over the last window, the final estimates, the plant's truth and values."""
+    e_max, e_rms = errors(result, config.window_s, float(result.t[1] - result.t[0]))
+    plant = {**draw.values, "load.mass": scenario_overrides(draw, run.row.mass_kg)[1]}  # the row's mass, scaled
+    return {"controller": run.controller, "row": run.row.name, "scale": run.scale, "seed": run.seed,
+            "e1M_m": e_max, "e1rms_m": e_rms, "theta_final": estimates, "theta_true": true_theta(draw.values),
+            "plant": plant}
 
 
 def summary(cases: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
