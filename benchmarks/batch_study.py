@@ -1,6 +1,7 @@
-"""Paper controllers on the hust batch form: the robustness study per run and batched, the cost per plant-period.
+"""Paper controllers on the hust and zju batch forms: the robustness studies per run and batched, the cost per
+plant-period.
 
-Two measurements, in one process (one core), alternated for ``--rounds`` rounds, best round kept:
+Two measurements of hust, in one process (one core), alternated for ``--rounds`` rounds, best round kept:
 
 - ``study``: a slice of the hust robustness study (:mod:`rig_experiments.studies.tran2021_hust_robustness`):
   the exact copy and ``--draws`` mismatch draws at scale 1, the three laws, the 1 Hz sine and the step cut to
@@ -12,13 +13,21 @@ Two measurements, in one process (one core), alternated for ``--rounds`` rounds,
   N plants (building the plants inside both: the parameters' YAML, the models, the sensors), per plant-period;
   and the law alone (its reset and steps on the recorded measurements), which neither form makes faster.
 
+``--study zju`` measures the zju study instead (:mod:`rig_experiments.studies.meng2014_robustness`), a
+slice of it alternated in the same way: both rows, the nominal plant and ``--draws`` mismatch draws at scale
+1, C1 and C2, runs of ``--zju-seconds`` (the study's: 20 s) with the figures over their second half, by
+``run_study(..., batched=False)`` and as one batch per controller and row; written to
+``batch_study_zju.json``.
+
     python benchmarks/batch_study.py [--rounds 2] [--draws 6] [--step-seconds 2] [--full] [--processes 1]
         [--sizes 1,10,100] [--periods 1000]
+    python benchmarks/batch_study.py --study zju [--rounds 2] [--draws 6] [--zju-seconds 4]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -33,11 +42,14 @@ from plant_nodes.rig import Rig
 from plant_nodes.scenarios import draw_scenario
 from rig_experiments.batch_loop import run_closed_loops
 from rig_experiments.closed_loop import run_closed_loop
+from rig_experiments.studies import meng2014_robustness as mr
 from rig_experiments.studies import tran2021_hust as th
 from rig_experiments.studies import tran2021_hust_robustness as hr
 
 RESULTS = Path(__file__).resolve().parent / "results" / "batch_study.json"
 RESULTS_FULL = RESULTS.with_name("batch_study_full.json")  # --full
+RESULTS_ZJU = RESULTS.with_name("batch_study_zju.json")  # --study zju
+ZJU_SCALE = 1.0  # the slice's draws: the cited ranges
 LAW = "mss_lugre"  # the printed MSS + LuGre: the observer's extra work on MSS's (the costlier paper law)
 SINE = th.Case(hr.FAST, "sine", 1.0, 2.0)
 STROKE_M = 0.3  # config/hust.yaml's cylinder.stroke
@@ -60,6 +72,50 @@ def time_study(items: list[dict[str, Any]], batched: bool, processes: int) -> tu
     start = time.perf_counter()
     rows = hr.run_specs(items, processes=processes, batched=batched)
     return time.perf_counter() - start, rows
+
+
+def zju_config(draws: int, seconds: float) -> mr.StudyConfig:
+    """The zju slice: both rows, the nominal plant and ``draws`` draws at scale 1, ``seconds`` runs."""
+    return dataclasses.replace(mr.StudyConfig(), scales=(0.0, ZJU_SCALE), seeds=draws, duration_s=seconds,
+                               window_s=seconds / 2)
+
+
+def time_zju_study(config: mr.StudyConfig, batched: bool) -> tuple[float, list[dict[str, Any]]]:
+    start = time.perf_counter()
+    rows = mr.run_study(config, batched=batched)
+    return time.perf_counter() - start, rows
+
+
+def best_of_alternated(rounds: int, timed: Any) -> dict[str, float]:
+    """The best of ``rounds`` rounds of ``timed(batched)`` per run then batched; their rows checked equal."""
+    best = {"per_run": float("inf"), "batched": float("inf")}
+    for _ in range(rounds):
+        per_run, rows_single = timed(False)
+        batched, rows_batch = timed(True)
+        if json.dumps(rows_single) != json.dumps(rows_batch):
+            raise RuntimeError("the batched study's rows differ from the per-run path's")
+        best = {"per_run": min(best["per_run"], per_run), "batched": min(best["batched"], batched)}
+    return best
+
+
+def zju_main(args: argparse.Namespace) -> int:
+    """The zju slice per run against batched; its figures to batch_study_zju.json."""
+    machine = machine_description()
+    period = make_controller("zju", mr.CONTROLLERS[0]).spec.period_s  # the plants step at the laws' period
+    warm = zju_config(1, WARM_UP_PERIODS * period)
+    time_zju_study(warm, True)
+    time_zju_study(warm, False)
+    config = zju_config(args.draws, args.zju_seconds)
+    study = best_of_alternated(args.rounds, lambda batched: time_zju_study(config, batched))
+    runs = len(mr.runs(config))
+    periods_run = runs * round(config.duration_s / period)
+    print(f"zju study slice: {runs} runs, {periods_run} plant-periods: per run {study['per_run']:.2f} s, "
+          f"batched {study['batched']:.2f} s, x{study['per_run'] / study['batched']:.2f}")
+    write_figures({"machine": machine, "load_average_end": machine_description()["load_average"],
+                   "args": vars(args), "config": {**dataclasses.asdict(config), "rows": [r.name for r in config.rows]},
+                   "study": {"runs": runs, "plant_periods": periods_run, "seconds": study,
+                             "speedup": study["per_run"] / study["batched"]}}, RESULTS_ZJU)
+    return 0
 
 
 def plants(n: int) -> list[dict[str, Any]]:
@@ -108,19 +164,17 @@ def main() -> int:
     parser.add_argument("--processes", type=int, default=1, help="worker processes of the study (1: this one)")
     parser.add_argument("--sizes", default="1,10,100", help="batch sizes of the loop measurement")
     parser.add_argument("--periods", type=int, default=1000, help="periods of the loop measurement")
+    parser.add_argument("--study", choices=("hust", "zju"), default="hust", help="which study (zju: its slice only)")
+    parser.add_argument("--zju-seconds", type=float, default=4.0, help="the zju slice's runs (the study's: 20 s)")
     args = parser.parse_args()
+    if args.study == "zju":
+        return zju_main(args)
     sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
     machine = machine_description()
     time_batch(plants(1), WARM_UP_PERIODS)
     time_single(plants(1), WARM_UP_PERIODS)
     items = full_items() if args.full else study_items(args.draws, args.step_seconds)
-    study: dict[str, float] = {"per_run": float("inf"), "batched": float("inf")}
-    for _ in range(args.rounds):
-        per_run, rows_single = time_study(items, False, args.processes)
-        batched, rows_batch = time_study(items, True, args.processes)
-        if json.dumps(rows_single) != json.dumps(rows_batch):
-            raise RuntimeError("the batched study's rows differ from the per-run path's")
-        study = {"per_run": min(study["per_run"], per_run), "batched": min(study["batched"], batched)}
+    study = best_of_alternated(args.rounds, lambda batched: time_study(items, batched, args.processes))
     periods_run = sum(round(s["case"].duration_s / th.load_hust_params().period) for s in items)
     what = "study (full)" if args.full else "study slice"
     print(f"{what}: {len(items)} runs, {periods_run} plant-periods: per run {study['per_run']:.2f} s, "
