@@ -317,9 +317,12 @@ def modal_report(ident: Any) -> dict[str, Any]:
     result = ident.result
     q = fitting.normal_quantile(result.confidence)
     base = start_overrides(ident.overrides)
-    start_values = {e.name: e.start for e in result.estimates}
+    plant = [i for i, e in enumerate(result.estimates) if not e.signed]  # the sensors' calibration moves no mode
+    start_values = {result.estimates[i].name: result.estimates[i].start for i in plant}
+    values = {result.estimates[i].name: result.values[result.estimates[i].name] for i in plant}
+    covariance = None if result.covariance is None else result.covariance[np.ix_(plant, plant)]
     start, _ = derived_intervals(base, start_values, None, q)
-    value, half = derived_intervals(base, result.values, result.covariance, q)
+    value, half = derived_intervals(base, values, covariance, q)
     n = len(value) // 4
     rows = []
     for k, kind in enumerate(("clamped", "free_hub")):
