@@ -8,17 +8,22 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from dataclasses import asdict
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
 from controller_nodes.reference_params import ReferenceParams
 from msgs_bridge.bags.reader import open_bag
 from plant_nodes.models.sandia import load_sandia_params
+from plant_nodes.sensors.sandia import analog_bank
+from rig_experiments.identification.config import load_identification_params
+from rig_experiments.identification.data import read_recording
 from rig_experiments.identification.identify import Identification, identify
 from rig_experiments.identification.report import write_report
-from rig_experiments.identification.sandia import modal_properties
+from rig_experiments.identification.sandia import SandiaPredictor, modal_properties
 from tests.helpers import free_domain
 from tests.rig_experiments.identification_support import (
     SCRIPT,
@@ -127,3 +132,22 @@ def test_the_sandia_identification_experiment_is_printed() -> None:
     assert done.returncode == 0, done.stderr
     assert "run_experiment.py --rig sandia --controller smc --reference multistep" in done.stdout
     assert "--duration 6" in done.stdout
+
+
+def test_the_tachometer_and_accelerometer_calibration_maps_both_ways(bags, tmp_path: Path) -> None:
+    """With the beam's analog channels calibrated (off by default): their references are the bottoms of their
+    ranges, a reading mapped back and forth is itself, and the validation's truth is the drawn error."""
+    config = fast_config(tmp_path, "sandia", 3, calibrated=("hub_velocity", "accel_tangential"))
+    params = load_identification_params("sandia", config)
+    predictor = SandiaPredictor(read_recording(bags["fit"], "sandia", params), {}, params)
+    sensors = load_sandia_params().sensors
+    assert predictor.calibration_reference("hub_velocity") == sensors.tachometer.range_low
+    assert predictor.calibration_reference("accel_tangential") == sensors.accel_tangential.range_low
+    offsets, gains = np.array([0.0, 0.07, -0.5]), np.array([0.0, 0.002, -0.004])
+    back = predictor.as_read(predictor.true_values(predictor.measured, offsets, gains), offsets, gains)
+    assert np.allclose(back, predictor.measured, rtol=0.0, atol=1e-12)
+    drawn = load_sandia_params(overrides={"sensors.calibration_error": True, "sensors.seed": 3})
+    truth = SandiaPredictor.true_calibration(asdict(drawn))
+    bank = analog_bank(drawn.sensors, np.random.default_rng(3))
+    assert truth["calibration.hub_velocity.offset"] == bank.offset[0] != 0.0
+    assert truth["calibration.accel_tangential.gain"] == bank.gain_error[1] != 0.0

@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -176,8 +177,12 @@ class SandiaPredictor(ShootingPredictor):
     def calibration_reference(self, channel: str) -> float:
         """The bottom of the analog channel's range, where the emulator's gain error reads true (the tachometer's
         -20 rad/s, the accelerometer's -10 g: plant_nodes.sensors.analog); the encoder has no calibration."""
-        sensors = load_sandia_params(overrides=self.start_base or None).sensors
-        return float(getattr(sensors, ANALOG_CHANNEL_OF[channel]).range_low)
+        return float(getattr(self._start_sensors, ANALOG_CHANNEL_OF[channel]).range_low)
+
+    @cached_property
+    def _start_sensors(self) -> Any:
+        """The start plant's sensor group (read once: the references are asked at every prediction)."""
+        return load_sandia_params(overrides=self.start_base or None).sensors
 
     @classmethod
     def true_calibration(cls, plant_parameters: Mapping[str, Any]) -> dict[str, float]:
