@@ -57,6 +57,11 @@ class HustSensors:
                                    calibration_error=params.calibration_error, noise=params.noise,
                                    rng=self._rng, gauge=(0.0, self._patm, self._patm))
 
+    @property
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        """The calibration errors drawn per channel (``NAMES`` order): offsets (m, Pa) and gain errors (1)."""
+        return self._bank.offset.copy(), self._bank.gain_error.copy()
+
     def sample(self, truth: np.ndarray | Mapping[str, Any], t: float | None = None) -> dict[str, float]:
         """Readings {position [m], p1, p2 [Pa abs]} of a state [x, v, p1, p2, w] or a truth() dict.
 

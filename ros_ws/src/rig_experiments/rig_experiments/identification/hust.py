@@ -22,7 +22,7 @@ from msgs_bridge.params import from_mapping
 from plant_nodes.models import lugre
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
 from plant_nodes.sensors.hust import HustSensors
-from rig_experiments.identification.shooting import ShootingPredictor
+from rig_experiments.identification.shooting import CALIBRATION_PREFIX, ShootingPredictor
 
 CHANNELS = ("position", "p1", "p2")  # the sensors predicted, in the recording's order
 SCALE_OF = {"position": "position", "p1": "pressure", "p2": "pressure"}
@@ -62,9 +62,9 @@ class HustPredictor(ShootingPredictor):
         """The calibration terms the emulator drew for a run's sensors (its run metadata's ``plant_parameters``):
         what a validation compares the fitted ``calibration.*`` terms with (0 with calibration errors off)."""
         plant = from_mapping(HustParams, plant_parameters)
-        bank = HustSensors(plant.sensors, plant.pneumatics.atmospheric_pressure)._bank
-        return {**{f"calibration.{c}.offset": float(bank.offset[i]) for i, c in enumerate(CHANNELS)},
-                **{f"calibration.{c}.gain": float(bank.gain_error[i]) for i, c in enumerate(CHANNELS)}}
+        offsets, gains = HustSensors(plant.sensors, plant.pneumatics.atmospheric_pressure).calibration
+        return {**{f"{CALIBRATION_PREFIX}{c}.offset": float(offsets[i]) for i, c in enumerate(CHANNELS)},
+                **{f"{CALIBRATION_PREFIX}{c}.gain": float(gains[i]) for i, c in enumerate(CHANNELS)}}
 
     def plant_params(self, values: Mapping[str, float]) -> HustParams:
         period = self.recording.period

@@ -26,7 +26,7 @@ from rig_experiments.identification.config import IdentificationParams, load_ide
 from rig_experiments.identification.data import Recording, read_recording
 from rig_experiments.identification.hust import HustPredictor
 from rig_experiments.identification.sandia import SandiaPredictor
-from rig_experiments.identification.shooting import ShootingPredictor
+from rig_experiments.identification.shooting import CALIBRATION_PREFIX, ShootingPredictor
 from rig_experiments.identification.zju import ZjuPredictor
 
 PREDICTORS: dict[str, type[ShootingPredictor]] = {"hust": HustPredictor, "zju": ZjuPredictor,
@@ -117,7 +117,7 @@ def working_errors(predictor: ShootingPredictor, result: fitting.FitResult) -> l
     q = fitting.normal_quantile(result.confidence)
     out = []
     for channel in predictor.params.calibration.channels:
-        offset, gain = f"calibration.{channel}.offset", f"calibration.{channel}.gain"
+        offset, gain = f"{CALIBRATION_PREFIX}{channel}.offset", f"{CALIBRATION_PREFIX}{channel}.gain"
         if offset not in names or gain not in names or result.covariance is None:
             continue
         reading = float(np.mean(predictor.recording.channel(channel)))

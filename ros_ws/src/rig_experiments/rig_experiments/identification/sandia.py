@@ -52,7 +52,7 @@ from plant_nodes.sensors.sandia import analog_bank
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, default_config
 from rig_experiments.identification.data import IdentificationInputError, Recording, refuse_if_short
-from rig_experiments.identification.shooting import ShootingPredictor
+from rig_experiments.identification.shooting import CALIBRATION_PREFIX, ShootingPredictor
 
 SETTINGS_NODE = "sandia_beam_identification"
 CHANNELS = ("hub_angle", "hub_velocity", "accel_tangential")
@@ -192,8 +192,8 @@ class SandiaPredictor(ShootingPredictor):
         out = {}
         for channel, name in ANALOG_CHANNEL_OF.items():
             i = ANALOG_ORDER.index(name)
-            out[f"calibration.{channel}.offset"] = float(bank.offset[i])
-            out[f"calibration.{channel}.gain"] = float(bank.gain_error[i])
+            out[f"{CALIBRATION_PREFIX}{channel}.offset"] = float(bank.offset[i])
+            out[f"{CALIBRATION_PREFIX}{channel}.gain"] = float(bank.gain_error[i])
         return out
 
     @classmethod

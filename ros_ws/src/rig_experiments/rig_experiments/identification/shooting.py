@@ -312,7 +312,7 @@ class ShootingPredictor(ABC):
         calibrated = bool(self.params.calibration.channels)
         model = self.new_model(self.plant_params(plant))
         rec, h = self.recording, self.recording.period
-        y = self.true_values(self.measured, offsets, gains) if calibrated else self.measured
+        y = self.readings(values)
         out = y.copy()
         window = self.params.window_samples
         for j, k0 in enumerate(self.starts):
