@@ -16,6 +16,8 @@ from msgs_bridge.bags.reader import open_bag
 from msgs_bridge.params import parse_yaml
 from plant_nodes.models.hust import load_hust_params
 from rig_experiments.experiment import ExperimentSpec, validate
+from rig_experiments.identification.config import load_identification_params
+from rig_experiments.identification.data import read_recording
 from rig_experiments.identification.hust import HustPredictor
 from rig_experiments.identification.identify import Identification, identify, working_errors
 from rig_experiments.identification.report import write_report
@@ -217,7 +219,12 @@ def test_a_bag_cut_short_by_a_crash_is_used_as_far_as_it_is_intact_and_said_so(b
     assert "was cut short" in err and "of intact samples were used" in err
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["bag_complete"] is False and report["bag_damage"]
-    assert 1.0 < report["duration_s"] < 2.4
+    # the intact prefix is what was used: the uncut bag's first samples, and fewer of them (how many a cut keeps
+    # depends on where the chunks fall, so the figure is the uncut bag's, not a fixed one)
+    params = load_identification_params("hust")
+    whole, intact = read_recording(bags["fit"], "hust", params), read_recording(bag, "hust", params)
+    assert 1.0 < intact.duration < whole.duration and report["duration_s"] == pytest.approx(intact.duration, abs=1e-3)
+    assert (intact.y == whole.y[: len(intact.t)]).all()
     assert report["fit"]["estimates"]["valves.coefficient_supply"]["identifiable"]
 
 
