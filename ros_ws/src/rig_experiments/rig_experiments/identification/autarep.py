@@ -44,6 +44,7 @@ import numpy as np
 from msgs_bridge.interfaces import RigInterface
 from plant_nodes.models import lugre
 from plant_nodes.models.autarep import N_JOINTS, AutarepModel, AutarepParams, load_autarep_params
+from plant_nodes.models.autarep_batch import AutarepBatch
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams
 from rig_experiments.identification.data import (
@@ -160,3 +161,9 @@ class AutarepPredictor(ShootingPredictor):
 
     def outputs(self, state: np.ndarray) -> tuple[float, ...]:
         return tuple(float(x) for x in state[:N_JOINTS])
+
+    def new_batch(self, plant: AutarepParams, size: int) -> AutarepBatch:
+        return AutarepBatch([plant] * size)
+
+    def batch_outputs(self, batch: AutarepBatch) -> np.ndarray:
+        return batch.state[:, :N_JOINTS]  # the state [q, v, z] begins with the joint angles

@@ -21,11 +21,13 @@ import numpy as np
 from msgs_bridge.params import from_mapping
 from plant_nodes.models import lugre
 from plant_nodes.models.hust import HustModel, HustParams, load_hust_params
+from plant_nodes.models.hust_batch import HustBatch
 from plant_nodes.sensors.hust import HustSensors
 from rig_experiments.identification.shooting import CALIBRATION_PREFIX, ShootingPredictor
 
 CHANNELS = ("position", "p1", "p2")  # the sensors predicted, in the recording's order
 SCALE_OF = {"position": "position", "p1": "pressure", "p2": "pressure"}
+OUTPUT_ENTRIES = [0, 2, 3]  # CHANNELS in the model's public state [x, v, p1, p2, w]
 
 
 def starting_params(overrides: Mapping[str, Any]) -> HustParams:
@@ -74,6 +76,13 @@ class HustPredictor(ShootingPredictor):
     def new_model(self, plant: HustParams) -> HustModel:
         return HustModel(plant)
 
+    def new_batch(self, plant: HustParams, size: int) -> HustBatch | None:
+        """The windows as one :class:`HustBatch`, unless the valves carry a state across windows (a lag or a
+        dead time, which the single model runs on from window to window)."""
+        if plant.valves.lag_time_constant > 0.0 or plant.valves.dead_time > 0.0:
+            return None
+        return HustBatch([plant] * size)
+
     def start_state(self, model: HustModel, measured: np.ndarray, nodes: np.ndarray) -> np.ndarray:
         v0 = float(nodes[0])
         x0 = min(max(float(measured[0]), 0.0), model.params.cylinder.stroke)
@@ -81,4 +90,7 @@ class HustPredictor(ShootingPredictor):
         return np.array([x0, v0, measured[1], measured[2], w0])
 
     def outputs(self, state: np.ndarray) -> tuple[float, ...]:
-        return float(state[0]), float(state[2]), float(state[3])
+        return tuple(float(state[i]) for i in OUTPUT_ENTRIES)
+
+    def batch_outputs(self, batch: HustBatch) -> np.ndarray:
+        return batch.state[:, OUTPUT_ENTRIES]

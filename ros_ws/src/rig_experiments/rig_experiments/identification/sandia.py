@@ -48,6 +48,7 @@ from scipy import signal
 from msgs_bridge.interfaces import RigInterface
 from msgs_bridge.params import from_mapping, load_parameters, param, positive
 from plant_nodes.models.sandia import SandiaModel, SandiaParams, load_sandia_params, matrices_of
+from plant_nodes.models.sandia_batch import SandiaBatch
 from plant_nodes.sensors.sandia import analog_bank
 from rig_experiments.identification import fit as fitting
 from rig_experiments.identification.config import IdentificationParams, default_config
@@ -167,6 +168,16 @@ class SandiaPredictor(ShootingPredictor):
         n = self.n_modes
         tip = self._model.tip(state)
         return float(state[0]) - 0.5 * self.count, float(state[n + 1]), float(tip[TIP_SPECIFIC_FORCE])
+
+    def new_batch(self, plant: SandiaParams, size: int) -> SandiaBatch:
+        return SandiaBatch([plant] * size)
+
+    def batch_outputs(self, batch: SandiaBatch) -> np.ndarray:
+        """The hub angle as the encoder's mean reads it, the hub velocity and the tangential specific force."""
+        truth = batch.truth_array()
+        out = truth[:, [batch.truth_names.index(name) for name in CHANNELS]]
+        out[:, 0] -= 0.5 * self.count
+        return out
 
     def initial_velocity(self) -> np.ndarray:
         return self.recording.channel("hub_velocity").copy()

@@ -84,6 +84,7 @@ class ShootingPredictor(ABC):
         self.window_of = (np.arange(1, n) - 1) // params.window_samples
         self.measured_nodes = tuple(i for i, name in enumerate(self.NODES) if name in self.CHANNELS)
         self.check_calibration(params)
+        self._kept: tuple[tuple[tuple[str, float], ...], Any, Any] | None = None  # (plant values, params, batch)
         self.node_guess = self._node_guess(None)  # the readings (unmeasured nodes: for the starting values)
 
     @classmethod
@@ -302,17 +303,60 @@ class ShootingPredictor(ABC):
         return fitting.Problem(residuals, signal_of.astype(int), self.fit_variables(guess, values), low.ravel(),
                                high.ravel(), pattern, known)
 
+    def new_batch(self, plant: Any, size: int) -> Any | None:
+        """A batch of ``size`` models of ``plant`` (:mod:`plant_nodes.models.batch`), one per window, or None:
+        the rig has no batch form, or ``plant`` carries a state from one window into the next that a batch,
+        whose windows start afresh, would not (a valve lag, a spool); the windows are then predicted one
+        after the other by one model (:meth:`predict`)."""
+        return None
+
+    def batch_outputs(self, batch: Any) -> np.ndarray:
+        """The predicted ``CHANNELS`` (plants, channels) of a batch's plants (:meth:`outputs` of each state)."""
+        return np.array([self.outputs(state) for state in batch.state])
+
     def predict(self, values: Mapping[str, float], nodes: np.ndarray) -> np.ndarray:
         """Predicted ``CHANNELS`` at every sample (sample 0: the measured one), window j starting from the
         readings and its node variables ``nodes[j]`` (``NODES``); a window predicts the N samples after its
         start, the last of which is the next window's start. A step that diverges leaves the model at its
-        last good state, which the rest of the window then predicts."""
+        last good state, which the rest of the window then predicts.
+
+        The windows are independent simulations, so where the rig has a batch form (:meth:`new_batch`) they
+        are one batch, stepped together: one compiled call per sample of a window instead of one Python
+        step per sample of the bag, with the same arithmetic per window (tests/rig_experiments/
+        test_identification_batch.py: equal to the window-by-window prediction)."""
         nodes = np.asarray(nodes, dtype=float).reshape(self.windows, len(self.NODES))
         plant, offsets, gains = self.split(values)
-        calibrated = bool(self.params.calibration.channels)
-        model = self.new_model(self.plant_params(plant))
-        rec, h = self.recording, self.recording.period
+        model_params, batch = self._models_for(plant)
         y = self.readings(values)
+        if batch is None:
+            out = self._predict_one_by_one(self.new_model(model_params), y, nodes)
+        else:
+            out = self._predict_batched(batch, y, nodes)
+        if not self.params.calibration.channels:
+            return out
+        out = self.as_read(out, offsets, gains)
+        out[0] = self.measured[0]  # the start is the reading itself, not its round trip through the calibration
+        return out
+
+    def _models_for(self, plant: Mapping[str, float]) -> tuple[Any, Any | None]:
+        """(the plant parameters of the ``plant`` values, the windows' batch or None), kept from the last prediction
+        while the values stay the same: the fit's finite differences in the window starts change no plant value
+        (a prediction per group of node columns: with the default configs, autarep 15 of its Jacobian's 21,
+        zju 5 of 14, hust 1 of 18), and building a plant's YAML (about 1.2 ms) and batch (autarep: 1.2 ms a
+        plant) is a large part of a prediction. A kept batch's frozen plants are revived."""
+        key = tuple(sorted(plant.items()))
+        if self._kept is None or self._kept[0] != key:
+            model_params = self.plant_params(plant)
+            self._kept = (key, model_params, self.new_batch(model_params, self.windows))
+        _key, model_params, batch = self._kept
+        if batch is not None:
+            for i in batch.diverged:
+                batch.reset_plant(int(i))
+        return model_params, batch
+
+    def _predict_one_by_one(self, model: Any, y: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """:meth:`predict`'s model values, the windows one after the other by one ``model``."""
+        rec, h = self.recording, self.recording.period
         out = y.copy()
         window = self.params.window_samples
         for j, k0 in enumerate(self.starts):
@@ -325,8 +369,22 @@ class ShootingPredictor(ABC):
                 except PlantDivergedError:
                     pass
                 out[k + 1] = self.outputs(state)
-        if not calibrated:
-            return out
-        out = self.as_read(out, offsets, gains)
-        out[0] = self.measured[0]  # the start is the reading itself, not its round trip through the calibration
+        return out
+
+    def _predict_batched(self, batch: Any, y: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """:meth:`predict`'s model values, window j plant j of ``batch``: sample s of every window in one step.
+        A plant that fails is frozen at its last good state (:class:`plant_nodes.models.batch.PlantBatch`),
+        which its window then predicts."""
+        rec, h = self.recording, self.recording.period
+        out = y.copy()
+        last = len(y) - 1  # the last sample a window can step to
+        for model, k0, window_nodes in zip(batch.models, self.starts, nodes, strict=True):
+            model.set_state(self.start_state(model, y[k0], window_nodes))
+        for s in range(self.params.window_samples):
+            k = self.starts + s
+            live = k < last
+            if not live.any():
+                break
+            batch.step(rec.u[np.minimum(k, last - 1)], h, live)
+            out[k[live] + 1] = self.batch_outputs(batch)[live]
         return out

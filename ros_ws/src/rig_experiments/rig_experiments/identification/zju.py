@@ -23,6 +23,7 @@ import numpy as np
 
 from plant_nodes.models import lugre
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
+from plant_nodes.models.zju_batch import ZjuBatch
 from rig_experiments.identification.shooting import ShootingPredictor
 
 
@@ -69,6 +70,10 @@ class ZjuPredictor(ShootingPredictor):
                  for v in self.recording.channel("velocity")]
         return np.asarray(ratio), -1.0, 1.0
 
+    def new_batch(self, plant: ZjuParams, size: int) -> ZjuBatch | None:
+        """The windows as one :class:`ZjuBatch`, unless the spool's dynamics carry its state across windows."""
+        return None if plant.valve.spool_dynamics else ZjuBatch([plant] * size)
+
     def start_state(self, model: ZjuModel, measured: np.ndarray, nodes: np.ndarray) -> np.ndarray:
         x0, v0, pa, pb, ratio = (float(n) for n in nodes)
         half = 0.5 * model.params.cylinder.stroke
@@ -77,6 +82,9 @@ class ZjuPredictor(ShootingPredictor):
 
     def outputs(self, state: np.ndarray) -> tuple[float, ...]:
         return float(state[0]), float(state[1]), float(state[2]), float(state[3])
+
+    def batch_outputs(self, batch: ZjuBatch) -> np.ndarray:
+        return batch.state[:, : len(CHANNELS)]  # the public state [x, v, pa, pb, z] begins with CHANNELS
 
     def initial_velocity(self) -> np.ndarray:
         """The velocity sensor's reading."""
