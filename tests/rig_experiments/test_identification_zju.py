@@ -1,5 +1,6 @@
 """Identification of the zju rig from a bag (issue 19): a real lock-step bag of a drawn plant with sensor noise
-on, identified back within the reported intervals with the zju model in multiple-shooting form; bad input for
+on, identified back within the reported intervals with the zju model in multiple-shooting form, and with the
+sensors' calibration errors drawn, fitted with the plant; bad input for
 zju refused (exit 2). The hust bags given with --rig zju are refused in test_identification.py."""
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ import yaml
 
 from controller_nodes.reference_params import ReferenceParams
 from plant_nodes.models.zju import load_zju_params
-from rig_experiments.identification.identify import Identification, identify
+from rig_experiments.identification.identify import Identification, identify, working_errors
+from rig_experiments.identification.zju import ZjuPredictor
 from tests.helpers import free_domain
 from tests.rig_experiments.identification_support import (
     SCRIPT,
@@ -30,6 +32,7 @@ pytestmark = pytest.mark.timeout(300)
 SEED = 3  # the mismatch draw (plant_nodes/config/scenarios.yaml ranges)
 EXPERIMENT = ReferenceParams(reference="centred_sine", offset=0.0, amplitude=0.1, frequency=0.5)  # the config's
 FITTED = ("friction.sigma2", "friction.alpha_c", "valve.max_area", "valve.null_voltage", "load.mass")
+CALIBRATION_TERMS = tuple(f"calibration.{c}.{term}" for c in ("velocity", "pa", "pb") for term in ("offset", "gain"))
 PINNED = ("friction.sigma0", "friction.sigma1", "friction.alpha_s", "friction.stribeck_velocity")
 
 
@@ -58,9 +61,9 @@ def fitted(bag: Path, tmp_path_factory: pytest.TempPathFactory) -> Identificatio
 
 
 def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Identification, bag: Path) -> None:
-    truth = truth_of(bag)
+    truth = truth_of(bag, "zju")  # the sensors' calibration errors are off: their terms' truth is 0
     by_name = estimates_around_truth(fitted, truth)
-    assert set(by_name) == set(FITTED)
+    assert set(by_name) == {*FITTED, *CALIBRATION_TERMS}
     assert all(e.identifiable for e in by_name.values())
     # the draw moved the valve's null and the mass away from the YAML; the intervals exclude the start
     for name in ("valve.null_voltage", "load.mass"):
@@ -73,6 +76,48 @@ def test_the_drawn_plant_is_identified_within_the_reported_intervals(fitted: Ide
     # at the noise floor: 15 um, 0.3 mm/s, 500 Pa (plant_nodes/config/zju.yaml sensors)
     assert stats["identified"]["position"]["rms"] < 3e-5
     assert stats["identified"]["velocity"]["rms"] < 6e-4
+
+
+@pytest.fixture(scope="module")
+def calibrated_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The same run with the sensors' calibration errors drawn (sensor seed 0: -9.2 and -9.7 kPa on the chambers,
+    -2.3 mm/s on the velocity output)."""
+    plant = yaml.safe_dump({**pinned_overrides(), "sensors.noise": True, "sensors.calibration_error": True},
+                           default_flow_style=True).strip()
+    with free_domain():
+        return record_run(tmp_path_factory.mktemp("identification_zju_calibrated") / "fit", "zju", "c2", EXPERIMENT,
+                          2.0, plant_overrides=plant, scenario_seed=SEED)
+
+
+def test_the_sensors_calibration_is_fitted_with_the_plant(calibrated_bag: Path,
+                                                          tmp_path_factory: pytest.TempPathFactory) -> None:
+    truth = truth_of(calibrated_bag, "zju")
+    root = tmp_path_factory.mktemp("config_calibrated")
+    fit = identify(calibrated_bag, "zju", overrides={"load.external_force": 0.0},
+                   config=fast_config(root, "zju", 20, FITTED))
+    by_name = {e.name: e for e in fit.result.estimates}
+    assert set(by_name) == {*FITTED, *CALIBRATION_TERMS}
+    # every true value within two half-widths and most inside (a 95 % interval may miss one of eleven)
+    misses = [n for n, e in by_name.items() if not e.low <= truth[n] <= e.high]
+    assert all(abs(by_name[n].value - truth[n]) < 2.0 * by_name[n].half_width for n in by_name), misses
+    assert len(misses) <= 1, misses
+    predictor = ZjuPredictor(fit.recording, {"load.external_force": 0.0}, fit.params)
+    errors = working_errors(predictor, fit.result)  # what each sensor reads off where it works
+    assert [e.channel for e in errors] == ["velocity", "pa", "pb"]
+    for error in errors:
+        channel = error.channel
+        arm = error.reading - predictor.calibration_reference(channel)
+        true = truth[f"calibration.{channel}.offset"] + arm * truth[f"calibration.{channel}.gain"]
+        assert abs(error.error - true) <= error.half_width, (error, true)
+    identified = {p.label: p.statistics() for p in fit.predictions}["identified"]
+    assert identified["pa"]["rms"] < 550.0 and identified["pb"]["rms"] < 550.0  # the 500 Pa noise
+    assert identified["velocity"]["rms"] < 3.3e-4  # its 0.3 mm/s noise
+    # the same bag without the calibration: the offsets go into the plant, most intervals miss the truth
+    plain = identify(calibrated_bag, "zju", overrides={"load.external_force": 0.0},
+                     config=fast_config(root, "zju", 20, FITTED, calibrated=[], name="plain.yaml"))
+    outside = [e.name for e in plain.result.estimates if not e.low <= truth[e.name] <= e.high]
+    assert len(outside) >= 3, outside
+    assert {p.label: p.statistics() for p in plain.predictions}["identified"]["pa"]["rms"] > 2000.0
 
 
 # ---- bad input -------------------------------------------------------------------------------------

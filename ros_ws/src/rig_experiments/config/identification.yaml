@@ -132,13 +132,20 @@ zju_identification:
               friction.stribeck_velocity, valve.max_area, valve.null_voltage, load.mass]
       low: [0.2, 0.1, 0.2, 0.3, 0.3, 0.3, 0.5, 0.95, 0.7]
       high: [5.0, 10.0, 5.0, 3.0, 3.0, 3.0, 2.0, 1.05, 1.5]
-    calibration:                  # no sensor calibration fitted (zju's channels are all window-start nodes, not supported yet)
-      channels: []
+    # The velocity and chamber sensors' calibration errors, fitted with the parameters from 0 (offset and gain error
+    # each, the gain error about the bottom of each range as the emulator draws it): the SDET's +-2 % FS class allows
+    # some 10 kPa of offset (M), 20x the 500 Pa noise, and the MTS velocity output's 0.5 % FS some 5 mm/s, 17x its
+    # noise. Left out on a bag with them (test seed 3, offsets -9.2/-9.7 kPa and -2.3 mm/s), 4 of 5 parameters fall
+    # outside their intervals with 5-8x the pressure noise left; fitted, 4 of 5 and 6 of 6 terms are inside and
+    # the residuals at the noise (tests/rig_experiments/test_identification_zju.py). The position's (+-0.01 % FS,
+    # under 10 um) are not fitted.
+    calibration:
+      channels: [velocity, pa, pb]
       terms: [offset, gain]
-      offset_bound: 40.0
-      gain_bound: 0.05
-      offset_resolution: 2.0
-      gain_resolution: 0.005
+      offset_bound: 40.0          # scales: +-20 kPa and +-12 mm/s, twice the classes' offsets (A)
+      gain_bound: 0.05            # 1; 5x the SDET's 1 % gain error (A)
+      offset_resolution: 2.0      # scales: 1 kPa, 0.6 mm/s (A)
+      gain_resolution: 0.005      # 1; 0.5 % (A)
 
 autarep_identification:
   ros__parameters:

@@ -66,6 +66,11 @@ class ZjuSensors:
                                    noise=params.noise, rng=self._rng,
                                    gauge=(0.0, 0.0, self._patm, self._patm, self._patm))
 
+    @property
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        """The calibration errors drawn per channel (``NAMES`` order): offsets (m, m/s, Pa) and gain errors (1)."""
+        return self._bank.offset.copy(), self._bank.gain_error.copy()
+
     def sample(self, truth: np.ndarray | Mapping[str, Any], t: float | None = None) -> dict[str, float]:
         """Readings {position [m], velocity [m/s], pa, pb, ps [Pa abs]} of truth() or a state [x, v, pa, pb, z].
 

@@ -17,14 +17,17 @@ the model holds ps at the YAML's (or the overrides') value.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
+from msgs_bridge.params import from_mapping
 from plant_nodes.models import lugre
 from plant_nodes.models.zju import ZjuModel, ZjuParams, load_zju_params
 from plant_nodes.models.zju_batch import ZjuBatch
-from rig_experiments.identification.shooting import ShootingPredictor
+from plant_nodes.sensors.zju import ZjuSensors
+from rig_experiments.identification.shooting import CALIBRATION_PREFIX, ShootingPredictor
 
 
 def starting_params(overrides: Mapping[str, Any]) -> ZjuParams:
@@ -44,10 +47,35 @@ class ZjuPredictor(ShootingPredictor):
     SCALE_OF = SCALE_OF
     NODES = (*CHANNELS, "bristle")  # the measured ones pinned by their readings; "bristle": z / alpha_s
     ORDERED = (("alpha_s", "alpha_c"),)  # the stiction level of g above the Coulomb level (Eq. 2)
+    CALIBRATABLE = CHANNELS  # four analog sensors through the DS1103's ADC (plant_nodes.sensors.zju)
 
     @classmethod
     def starting_params(cls, overrides: Mapping[str, Any]) -> ZjuParams:
         return starting_params(overrides)
+
+    @cached_property
+    def _start(self) -> ZjuParams:
+        return starting_params(self.base)
+
+    def calibration_reference(self, channel: str) -> float:
+        """The bottom of the channel's measuring range: -0.25 m (the MTS's stroke, origin at mid-stroke), its
+        velocity output's -1 m/s, and the atmosphere (0 Pa gauge) for pa and pb, as the emulator takes a
+        gain error (plant_nodes.sensors.analog)."""
+        sensors, patm = self._start.sensors, self._start.pneumatics.atmospheric_pressure
+        if channel in ("position", "velocity"):
+            return float(getattr(sensors, channel).range_low)
+        return float(patm + sensors.pressure.range_low)
+
+    @classmethod
+    def true_calibration(cls, plant_parameters: Mapping[str, Any]) -> dict[str, float]:
+        """The calibration terms the emulator drew for a run's sensors (its run metadata's ``plant_parameters``);
+        0 with calibration errors off. The supply sensor's, which the model does not read, are left out."""
+        plant = from_mapping(ZjuParams, plant_parameters)
+        gas = plant.pneumatics
+        offsets, gains = ZjuSensors(plant.sensors, gas.atmospheric_pressure, gas.supply_pressure).calibration
+        index = [ZjuSensors.NAMES.index(c) for c in CHANNELS]
+        return {**{f"{CALIBRATION_PREFIX}{c}.offset": float(offsets[i]) for c, i in zip(CHANNELS, index, strict=True)},
+                **{f"{CALIBRATION_PREFIX}{c}.gain": float(gains[i]) for c, i in zip(CHANNELS, index, strict=True)}}
 
     def plant_params(self, values: Mapping[str, float]) -> ZjuParams:
         period = self.recording.period
