@@ -145,7 +145,7 @@ def test_every_rig_has_a_batch_form_and_a_vector_entry_point() -> None:
 @pytest.mark.parametrize(("build", "match"), [
     (lambda: RigVectorEnv("hust", 0), "batch size must be an integer of at least 1"),
     (lambda: RigVectorEnv("hust", 2.5), "batch size must be an integer"),
-    (lambda: RigVectorEnv("crane", 2), "rig 'crane' has no batch form"),
+    (lambda: RigVectorEnv("crane", 2), r"unknown rig 'crane' \(known rigs: autarep, hust"),
     (lambda: RigVectorEnv("hust", 2, overrides={"io_timing_profile": "rig"}), "ideal I/O timing only"),
 ])
 def test_bad_vector_environments_are_named(build: object, match: str) -> None:

@@ -40,6 +40,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from msgs_bridge.errors import ParameterError
+from msgs_bridge.interfaces import rig_interface
 from msgs_bridge.simtime import step_time_ns
 from plant_nodes.io_timing import IoTimingParams, load_io_timing
 from plant_nodes.models import autarep_batch, hust_batch, sandia_batch, two_link_batch, zju_batch
@@ -144,6 +145,7 @@ class RigVectorEnv(gymnasium.vector.VectorEnv):
     def __init__(self, rig: str, num_envs: int, *, params: EnvParams | None = None,
                  overrides: Mapping[str, Any] | None = None, plant_overrides: Mapping[str, Any] | None = None) -> None:
         if rig not in BATCH_RIGS:
+            rig_interface(rig)  # an unknown rig: ParameterError listing the known ones
             raise ParameterError(f"rig '{rig}' has no batch form, so no vector environment (rigs with one: "
                                  f"{', '.join(BATCH_RIGS)}); use gymnasium.vector.SyncVectorEnv over RigEnv")
         self.num_envs = check_batch_size(num_envs, "RigVectorEnv num_envs")
