@@ -102,6 +102,9 @@ def test_the_sensors_calibration_is_fitted_with_the_plant(calibrated_bag: Path,
     assert all(abs(by_name[n].value - truth[n]) < 2.0 * by_name[n].half_width for n in by_name), misses
     assert len(misses) <= 1, misses
     predictor = ZjuPredictor(fit.recording, {"load.external_force": 0.0}, fit.params)
+    # a model's window starts guessed under the fitted values, calibration terms and all (what predicting a
+    # validation bag with the identified model does first)
+    assert predictor.problem(fit.result.values).nuisance_start.size == predictor.windows * len(predictor.NODES)
     errors = working_errors(predictor, fit.result)  # what each sensor reads off where it works
     assert [e.channel for e in errors] == ["velocity", "pa", "pb"]
     for error in errors:

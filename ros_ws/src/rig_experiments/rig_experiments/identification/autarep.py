@@ -145,7 +145,8 @@ class AutarepPredictor(ShootingPredictor):
         if kind == "velocity":
             bound = self.params.window_velocity_bound
             return v, -bound, bound
-        friction = (self.starting_params(self.base) if values is None else self.plant_params(values)).friction
+        plant = self.starting_params(self.base) if values is None else self.plant_params(self.split(values)[0])
+        friction = plant.friction  # of the plant values alone, not the sensors' calibration terms
         lg = friction.as_lugre().as_array()
         reach = friction.static_torque / friction.sigma0
         return np.array([lugre.steady_state_deflection(float(vi), lg) / reach for vi in v]), -1.0, 1.0

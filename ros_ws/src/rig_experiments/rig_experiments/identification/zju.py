@@ -92,7 +92,8 @@ class ZjuPredictor(ShootingPredictor):
         velocity reading, with the parameter ``values`` (None: the starting ones)."""
         if name != "bristle":
             return super().unmeasured_node(name, values)
-        friction = (self.starting_params(self.base) if values is None else self.plant_params(values)).friction
+        plant = self.starting_params(self.base) if values is None else self.plant_params(self.split(values)[0])
+        friction = plant.friction  # of the plant values alone, not the sensors' calibration terms
         lg = friction.as_lugre().as_array()
         ratio = [lugre.steady_state_deflection(float(v), lg) / friction.alpha_s
                  for v in self.recording.channel("velocity")]
