@@ -205,12 +205,15 @@ _MTT, _KV, _BV, _G, _S0, _MWM, _L, _NS = range(8)
 @njit(cache=True)
 def _rhs(y: np.ndarray, volts: float, sc: np.ndarray, w: np.ndarray, minv: np.ndarray, mt: np.ndarray,
          k: np.ndarray, c: np.ndarray, d: np.ndarray, kg: np.ndarray, bl: np.ndarray, out: np.ndarray) -> None:
-    """d/dt [th, q, th', q'] into ``out`` (equations of the module docstring)."""
+    """d/dt [th, q, th', q'] into ``out`` (equations of the module docstring), ``out`` not ``y``.
+
+    The modal forces fq are kept in ``out[1:n + 1]`` until the modal accelerations are taken from them (an
+    array of their own, allocated per call, was some 0.1 us of each of a period's 16 calls)."""
     n = mt.shape[0]
     th, thd = y[0], y[n + 1]
     s, co = math.sin(th), math.cos(th)
     g = sc[_G]
-    fq = np.empty(n)
+    fq = out[1:n + 1]
     qdq = 0.0
     qdqd = 0.0
     qgq = 0.0
@@ -243,11 +246,12 @@ def _rhs(y: np.ndarray, volts: float, sc: np.ndarray, w: np.ndarray, minv: np.nd
     out[0] = thd
     out[n + 1] = thdd
     for i in range(n):
-        out[1 + i] = y[n + 2 + i]
         acc = 0.0
         for j in range(n):
             acc += minv[i, j] * (fq[j] - mt[j] * thdd)
         out[n + 2 + i] = acc
+    for i in range(n):
+        out[1 + i] = y[n + 2 + i]  # over fq, now used
 
 
 @njit(cache=True)
