@@ -50,6 +50,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="the identification config (default: rig_experiments' config/identification.yaml)")
     parser.add_argument("--command-delay-samples", type=int, default=None, metavar="N",
                         help="the fit's command delay, replacing the config's (1 for the hust rig's I/O timing)")
+    parser.add_argument("--profile", nargs="+", default=[], metavar="NAME",
+                        help="fitted parameters given a profile-likelihood interval, which the truth is checked "
+                             "against")
     parser.add_argument("--known", default="",
                         help="YAML mapping of plant parameters the runs pin and the fit is told, beside the "
                              "config's validation_plant_overrides (a rig's measured valve lag, say)")
@@ -71,7 +74,8 @@ def main(argv: list[str] | None = None) -> int:
         runs = args.runs or Path(scratch)
         results = [validate_seed(args.rig, seed, args.out / f"seed_{seed}", runs / f"seed_{seed}", spec_of,
                                  params.experiment, params.validation_experiment, known, scenario=args.scenario,
-                                 config=args.config, command_delay_samples=args.command_delay_samples)
+                                 config=args.config, command_delay_samples=args.command_delay_samples,
+                                 profile=args.profile)
                    for seed in args.seeds]
     text = summary_markdown(results)
     (args.out / "summary.md").write_text(text)

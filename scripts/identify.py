@@ -56,6 +56,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                              "rig's I/O timing: 1 for the hust rig profile's USB single-point I/O)")
     parser.add_argument("--validate", type=Path, nargs="*", default=[], metavar="BAG",
                         help="other bags of the same plant, predicted by the starting and the identified model")
+    parser.add_argument("--profile", nargs="+", default=[], metavar="NAME",
+                        help="fitted parameters to give a profile-likelihood interval (some ten refits each), which "
+                             "then stands for the linearised one")
     parser.add_argument("--experiment", action="store_true",
                         help="print the run_experiment.py command of the rig's identification run and exit")
     args = parser.parse_args(argv)
@@ -84,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         ident = identify(args.bag, args.rig, overrides=mapping(args.plant_overrides, "--plant-overrides"),
                          bounds=mapping(args.bounds, "--bounds"), config=args.config, validation=args.validate,
-                         command_delay_samples=args.command_delay_samples)
+                         command_delay_samples=args.command_delay_samples, profile=args.profile)
     except (ParameterError, IdentificationInputError, BagError, UnsupportedRigError, LookupError) as exc:
         print(f"identify: {exc}", file=sys.stderr)
         return BAD_INPUT

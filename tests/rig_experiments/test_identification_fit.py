@@ -71,6 +71,57 @@ def test_continuations_stop_at_their_number() -> None:
     assert "maximum number of function evaluations" in result.status
 
 
+def line_problem(seed: int) -> fitting.Problem:
+    """y = a t + b: a cost exactly quadratic in the physical a and b, whatever the fit's log-parameters."""
+    measured = TRUE["a"] * T + TRUE["b"] + SIGMA * np.random.default_rng(seed).standard_normal(T.size)
+
+    def residuals(values: dict[str, float], _nuisance: np.ndarray) -> np.ndarray:
+        return (values["a"] * T + values["b"] - measured) / SIGMA
+
+    none = np.empty(0)
+    return fitting.Problem(residuals, np.zeros(T.size, dtype=int), none, none, none, sparse.csr_matrix((T.size, 0)))
+
+
+def test_a_quadratic_cost_profiles_to_the_linearised_interval() -> None:
+    result, _ = fitting.fit(line_problem(2), START, {}, decay_params(200, 0), ("y",), profile=("a", "b"))
+    for e in result.estimates:
+        assert e.profile is not None and not (e.profile.open_low or e.profile.open_high)
+        # the crossing is found to 2 % of the quantile in sqrt(rise), so to about 2 % of the half-width
+        assert e.profile.low == pytest.approx(e.low, abs=0.03 * e.half_width), e
+        assert e.profile.high == pytest.approx(e.high, abs=0.03 * e.half_width), e
+        assert e.profile.refits <= 2 * fitting.PROFILE_STEPS + 1
+
+
+def test_profile_intervals_of_a_curved_cost_cover_the_truth_at_their_confidence() -> None:
+    """A decay in noise of 1.5 (its start is 2): the cost is far from quadratic in b, the linearised 95 %
+    intervals hold the truth in 80 % of 200 draws, the profile's in 93.5 % (the rest is the residual scale
+    estimated from 80 samples)."""
+    t = np.linspace(0.0, 4.0, 80)
+    sigma, draws = 1.5, 200
+    profiled = linearised = 0
+    for seed in range(draws):
+        measured = TRUE["a"] * np.exp(-TRUE["b"] * t) + sigma * np.random.default_rng(seed).standard_normal(t.size)
+
+        def residuals(values: dict[str, float], _nuisance: np.ndarray, y: np.ndarray = measured) -> np.ndarray:
+            return (values["a"] * np.exp(-values["b"] * t) - y) / sigma
+
+        none = np.empty(0)
+        problem = fitting.Problem(residuals, np.zeros(t.size, dtype=int), none, none, none,
+                                  sparse.csr_matrix((t.size, 0)))
+        result, _ = fitting.fit(problem, START, {}, decay_params(200, 0), ("y",), profile=("b",))
+        b = next(e for e in result.estimates if e.name == "b")
+        assert b.profile is not None
+        profiled += b.profile.low <= TRUE["b"] <= b.profile.high
+        linearised += b.low <= TRUE["b"] <= b.high
+    assert 0.90 * draws <= profiled <= 0.98 * draws, profiled
+    assert linearised < 0.85 * draws, linearised
+
+
+def test_a_profile_of_a_parameter_not_fitted_is_refused() -> None:
+    with pytest.raises(ParameterError, match="profile: 'c' is not a fitted parameter"):
+        fitting.fit(decay_problem(), START, {}, decay_params(200, 0), ("y",), profile=("c",))
+
+
 def test_a_command_delay_given_replaces_the_configs() -> None:
     params = load_identification_params("hust")
     assert with_command_delay(params, None) is params

@@ -5,6 +5,7 @@ zju refused (exit 2). The hust bags given with --rig zju are refused in test_ide
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -121,6 +122,31 @@ def test_the_sensors_calibration_is_fitted_with_the_plant(calibrated_bag: Path,
     outside = [e.name for e in plain.result.estimates if not e.low <= truth[e.name] <= e.high]
     assert len(outside) >= 3, outside
     assert {p.label: p.statistics() for p in plain.predictions}["identified"]["pa"]["rms"] > 2000.0
+
+
+def test_a_profile_interval_is_given_where_asked_and_stands_for_the_linearised_one(
+        bag: Path, capsys, tmp_path: Path) -> None:
+    config = fast_config(tmp_path, "zju", 20, FITTED, calibrated=[])
+    code, err = cli(capsys, bag, "--rig", "zju", "--out", tmp_path / "out", "--config", config,
+                    "--plant-overrides", "{load.external_force: 0.0}", "--profile", "valve.null_voltage")
+    assert code == 0, err
+    assert "valve.null_voltage's profile interval is [" in err
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    null = report["fit"]["estimates"]["valve.null_voltage"]
+    profile = null["profile"]
+    assert profile is not None and not (profile["open_low"] or profile["open_high"])
+    # a well-determined parameter: the cost is near quadratic, so the profile is near the linearised interval
+    assert profile["low"] == pytest.approx(null["low"], abs=0.2 * null["half_width"])
+    assert profile["high"] == pytest.approx(null["high"], abs=0.2 * null["half_width"])
+    assert profile["low"] <= truth_of(bag)["valve.null_voltage"] <= profile["high"]
+    assert report["fit"]["estimates"]["load.mass"]["profile"] is None  # only where asked
+    assert "(profile [" in (tmp_path / "out" / "estimates.yaml").read_text()
+
+
+def test_a_profile_of_a_parameter_not_fitted_is_refused_before_the_bag_is_read(capsys, tmp_path: Path) -> None:
+    code, err = cli(capsys, tmp_path / "no_such_bag", "--rig", "zju", "--out", tmp_path / "out", "--profile",
+                    "cylinder.stroke")
+    assert code == 2 and "--profile: 'cylinder.stroke' is not fitted (fitted: friction.sigma0" in err, err
 
 
 # ---- bad input -------------------------------------------------------------------------------------

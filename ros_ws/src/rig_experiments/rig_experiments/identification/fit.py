@@ -20,7 +20,7 @@ value is *not identifiable* from the bag, and is reported so.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,6 +29,7 @@ from scipy import sparse
 from scipy.optimize import least_squares
 from scipy.stats import norm
 
+from msgs_bridge.errors import ParameterError
 from rig_experiments.identification.config import IdentificationParams, LeastSquares
 
 Ordered = tuple[tuple[str, str], ...]  # (upper, lower) name suffixes
@@ -37,6 +38,26 @@ Ordered = tuple[tuple[str, str], ...]  # (upper, lower) name suffixes
 def normal_quantile(confidence: float) -> float:
     """The half-width of a two-sided ``confidence`` interval of a standard normal variable (1.96 at 95 %)."""
     return float(norm.ppf(0.5 + confidence / 2.0))
+
+@dataclass(frozen=True)
+class Profile:
+    """A parameter's profile-likelihood interval [low, high] (physical values): where the weighted cost, the
+    others refitted, has risen by the confidence's chi-square quantile (1 dof) over its minimum. ``open_low`` /
+    ``open_high``: the fit's bound was reached first, so the interval reaches at least that far. ``refits``:
+    the constrained fits it took."""
+
+    low: float
+    high: float
+    open_low: bool
+    open_high: bool
+    refits: int
+
+    def half_width(self, value: float) -> float:
+        """The wider side about ``value``; infinite when a side is open."""
+        if self.open_low or self.open_high:
+            return math.inf
+        return max(value - self.low, self.high - value)
+
 
 @dataclass(frozen=True)
 class Estimate:
@@ -52,10 +73,23 @@ class Estimate:
     # a sensor's offset known to 2 kPa is known, whether it is 5 or 0.5 kPa); 0 for the positive parameters
     resolution: float = 0.0
     signed: bool = False  # a term fitted from zero (:class:`Additive`), not a positive parameter about its start
+    profile: Profile | None = None  # the profile-likelihood interval, where asked for (:func:`profile_interval`)
 
     @property
     def identifiable(self) -> bool:
-        return bool(math.isfinite(self.half_width) and self.half_width <= max(abs(self.value), self.resolution))
+        """Its interval no wider than its value (or its resolution): the profile's wider side where profiled."""
+        half = self.half_width if self.profile is None else self.profile.half_width(self.value)
+        return bool(math.isfinite(half) and half <= max(abs(self.value), self.resolution))
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        """(low, high): the profile's where profiled, else the linearised value +- half_width."""
+        return (self.low, self.high) if self.profile is None else (self.profile.low, self.profile.high)
+
+    def holds(self, value: float) -> bool:
+        """Whether ``value`` lies inside :attr:`interval`."""
+        low, high = self.interval
+        return bool(low <= value <= high)
 
     @property
     def low(self) -> float:
@@ -156,10 +190,11 @@ class Problem:
 
 
 def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], params: IdentificationParams,
-        signals: tuple[str, ...], ordered: Ordered = (),
-        additive: Mapping[str, Additive] | None = None) -> tuple[FitResult, np.ndarray]:
+        signals: tuple[str, ...], ordered: Ordered = (), additive: Mapping[str, Additive] | None = None,
+        profile: Sequence[str] = ()) -> tuple[FitResult, np.ndarray]:
     """Fit ``params.estimate.names`` from ``start`` and the ``additive`` terms from zero with the problem's
-    nuisance variables, the ``ordered`` pairs kept in order; the result and the fitted nuisance."""
+    nuisance variables, the ``ordered`` pairs kept in order; the result and the fitted nuisance. The names in
+    ``profile`` also get their profile-likelihood interval (:func:`profile_interval`)."""
     shape = Parameterisation(start, params, ordered, additive)
     p = len(shape.names)
 
@@ -187,10 +222,18 @@ def fit(problem: Problem, start: Mapping[str, float], units: Mapping[str, str], 
     cov = g @ cov_z @ g.T
     q = normal_quantile(params.confidence)
     values = shape.values(result.x[:p])
+    unknown = [n for n in profile if n not in shape.names]
+    if unknown:
+        raise ParameterError(f"profile: {unknown[0]!r} is not a fitted parameter (fitted: {', '.join(shape.names)})")
+    weighted_problem = _Weighted(weighted, rows, (lower, upper), sparsity, params.least_squares)
+    profiles = {n: profile_interval(weighted_problem, shape, result.x, shape.names.index(n),
+                                    q * math.sqrt(max(cov_z[shape.names.index(n), shape.names.index(n)], 0.0)), q)
+                for n in profile}
     estimates = tuple(Estimate(n, shape.start[n], values[n], q * math.sqrt(max(cov[i, i], 0.0)),
                                shape.additive[n].unit_name if n in shape.additive else units.get(n, ""),
                                bool(result.active_mask[i] != 0),
-                               shape.additive[n].resolution if n in shape.additive else 0.0, n in shape.additive)
+                               shape.additive[n].resolution if n in shape.additive else 0.0, n in shape.additive,
+                               profiles.get(n))
                       for i, n in enumerate(shape.names))
     return (FitResult(estimates, values, scale, inflation, float(0.5 * r0 @ r0), float(result.cost),
                       int(result.nfev), str(result.message), params.confidence, cov, runs), result.x[p:])
@@ -217,6 +260,104 @@ def _least_squares(weighted: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
         evaluations += result.nfev
     result.nfev = evaluations
     return result, runs
+
+
+@dataclass(frozen=True)
+class _Weighted:
+    """The fit's residual with the rows weighted as the intervals weigh them (1 / (RMS sqrt(tau)) per signal),
+    its bounds, sparsity and least-squares options: what a profile refits."""
+
+    residuals: Callable[[np.ndarray], np.ndarray]
+    rows: np.ndarray
+    bounds: tuple[np.ndarray, np.ndarray]
+    sparsity: Any
+    ls: LeastSquares
+
+    def refit(self, start: np.ndarray, fixed: int | None) -> tuple[float, np.ndarray]:
+        """(the least weighted cost sum r_w^2, its x) from ``start``, entry ``fixed`` held at its start value."""
+        lower, upper = self.bounds
+        free = np.ones(start.size, dtype=bool)
+        if fixed is not None:
+            free[fixed] = False
+
+        def residuals(v: np.ndarray) -> np.ndarray:
+            x = start.copy()
+            x[free] = v
+            return self.residuals(x) * self.rows
+
+        ls = self.ls
+        # lsmr's 2-d subspace needs two free variables (scipy's trf fails with one); a problem that small is dense
+        small = int(free.sum()) < SPARSE_FROM
+        solver = {"tr_solver": "exact"} if small else {
+            "tr_solver": "lsmr", "jac_sparsity": sparse.csc_matrix(self.sparsity)[:, np.flatnonzero(free)]}
+        result = least_squares(residuals, np.clip(start[free], lower[free], upper[free]),
+                               bounds=(lower[free], upper[free]), method="trf", x_scale="jac", max_nfev=ls.max_nfev,
+                               ftol=ls.ftol, xtol=ls.xtol, gtol=ls.gtol, diff_step=ls.diff_step, **solver)
+        x = start.copy()
+        x[free] = result.x
+        return float(result.fun @ result.fun), x
+
+
+SPARSE_FROM = 3  # free variables from which a refit uses the sparse solver
+PROFILE_TOLERANCE = 0.02  # a side's crossing is taken when sqrt(rise) is within 2 % of the quantile
+PROFILE_STEPS = 8  # constrained refits per side at most (the search doubles the step, then interpolates)
+
+
+def profile_interval(problem: _Weighted, shape: Parameterisation, x_opt: np.ndarray, index: int,
+                     linear_half_z: float, quantile: float) -> Profile:
+    """The profile-likelihood interval of fitted entry ``index`` (Venzon & Moolgavkar 1988): z_index held at
+    trial values and the rest (the other parameters, the nuisance) refitted, each side searched for where the
+    weighted cost has risen by ``quantile``^2 (3.84 at 95 %) over its minimum. The linearised interval's
+    half-width ``linear_half_z`` (in z) is the first step. The root of sqrt(rise) - quantile is interpolated
+    (sqrt(rise) is linear in z where the cost is quadratic, so a quadratic cost gives the linearised interval
+    back, tests/rig_experiments/test_identification_fit.py). An ordered pair's upper member is fitted as its
+    excess over the lower (the module's docstring), so its profile holds the excess and refits the lower."""
+    base, x_min = problem.refit(x_opt, None)  # the weighted cost's own minimum, near the fit's
+    p = len(shape.names)
+    lower, upper = problem.bounds
+    step = linear_half_z if math.isfinite(linear_half_z) and linear_half_z > 0.0 else 0.1
+    ends, opens, refits = [], [], 1
+    for sign in (-1.0, 1.0):
+        end, is_open, used = _profile_side(problem, x_min, index, base, sign, step, quantile,
+                                           (float(lower[index]), float(upper[index])))
+        refits += used
+        ends.append(shape.values(end[:p])[shape.names[index]])
+        opens.append(is_open)
+    low, high = sorted(ends)
+    return Profile(low, high, opens[0], opens[1], refits)
+
+
+def _profile_side(problem: _Weighted, x_min: np.ndarray, index: int, base: float, sign: float, step: float,
+                  quantile: float, bounds: tuple[float, float]) -> tuple[np.ndarray, bool, int]:
+    """The x where sqrt(rise) reaches ``quantile`` on one side of z_index's minimum; whether the bound came first;
+    the refits."""
+    z0 = float(x_min[index])
+    limit = bounds[0] if sign < 0 else bounds[1]
+    inside, inside_root = x_min, 0.0  # the last point below the quantile and its sqrt(rise)
+    x_start, crossed = x_min, False
+    for refit in range(1, PROFILE_STEPS + 1):
+        trial = z0 + sign * step
+        at_bound = (trial - limit) * sign >= 0.0
+        trial = limit if at_bound else trial
+        x = x_start.copy()
+        x[index] = trial
+        cost, x = problem.refit(x, index)
+        root = math.sqrt(max(cost - base, 0.0))
+        if abs(root - quantile) <= PROFILE_TOLERANCE * quantile:
+            return x, False, refit
+        if root > quantile:  # crossed: interpolate between the last point inside and this one
+            crossed = True
+            fraction = (quantile - inside_root) / (root - inside_root)
+            z_inside = float(inside[index])
+            step = abs(z_inside + fraction * (trial - z_inside) - z0)
+            x_start = inside
+            continue
+        if at_bound:
+            return x, True, refit
+        inside, inside_root, x_start = x, root, x
+        # below: go further, by the root's slope so far (sqrt(rise) ~ |z - z0| / sigma), at most doubling
+        step = min(2.0 * step, step * quantile / root) if root > 0.0 else 2.0 * step
+    return inside, not crossed, PROFILE_STEPS  # never crossed: the interval reaches at least this far
 
 
 def fit_nuisance(problem: Problem, values: Mapping[str, float], params: IdentificationParams) -> np.ndarray:
@@ -262,4 +403,12 @@ def summary(result: FitResult) -> dict[str, Any]:
             "estimates": {e.name: {"start": e.start, "value": e.value, "half_width": e.half_width,
                                    "low": e.low, "high": e.high, "unit": e.unit, "at_bound": e.at_bound,
                                    "identifiable": e.identifiable, "signed": e.signed,
-                                   "resolution": e.resolution} for e in result.estimates}}
+                                   "resolution": e.resolution, "profile": _profile_summary(e.profile)}
+                              for e in result.estimates}}
+
+
+def _profile_summary(profile: Profile | None) -> dict[str, Any] | None:
+    if profile is None:
+        return None
+    return {"low": profile.low, "high": profile.high, "open_low": profile.open_low, "open_high": profile.open_high,
+            "refits": profile.refits}

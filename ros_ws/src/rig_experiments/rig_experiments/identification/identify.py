@@ -87,7 +87,8 @@ class Identification:
         for e in self.result.estimates:
             tag = "" if e.identifiable else ", NOT IDENTIFIABLE from this bag"
             if not e.signed:
-                lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{tag}")
+                profile = "" if e.profile is None else f" (profile [{e.profile.low:.6g}, {e.profile.high:.6g}])"
+                lines.append(f"{e.name}: {e.value!r}  # +- {e.half_width:.4g} {e.unit}{profile}{tag}")
         calibration = [e for e in self.result.estimates if e.signed]
         if calibration:
             lines.append("# The sensors' calibration errors fitted with them (not plant parameters: a sensor reads "
@@ -145,6 +146,15 @@ def problem_of(predictor: ShootingPredictor) -> fitting.Problem:
     return predictor.problem()
 
 
+def check_profile(profile: Sequence[str], params: IdentificationParams) -> None:
+    """ParameterError for a profile name the fit does not fit (its parameters and calibration terms)."""
+    c = params.calibration
+    fitted = [*params.estimate.names, *(f"{CALIBRATION_PREFIX}{ch}.{t}" for ch in c.channels for t in c.terms)]
+    for name in profile:
+        if name not in fitted:
+            raise ParameterError(f"--profile: {name!r} is not fitted (fitted: {', '.join(fitted)})")
+
+
 def check_supported(rig: str) -> None:
     rig_interface(rig)  # an unknown rig is a LookupError naming the known ones
     if rig not in SUPPORTED_RIGS:
@@ -154,11 +164,15 @@ def check_supported(rig: str) -> None:
 
 def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None = None,
              bounds: Mapping[str, Any] | None = None, config: str | Path | None = None,
-             validation: Sequence[str | Path] = (), command_delay_samples: int | None = None) -> Identification:
+             validation: Sequence[str | Path] = (), command_delay_samples: int | None = None,
+             profile: Sequence[str] = ()) -> Identification:
     """Fit ``rig``'s uncertain parameters to ``bag``; predict ``validation`` bags with the start and the fit.
 
     ``command_delay_samples`` replaces the config's (a rig whose I/O applies a command periods after its
-    sample: the hust rig profile's USB single-point I/O, one)."""
+    sample: the hust rig profile's USB single-point I/O, one). The fitted names in ``profile`` also get a
+    profile-likelihood interval (:func:`.fit.profile_interval`: some ten constrained refits each), which
+    then stands for their interval: where the cost is far from quadratic, the linearised one misleads
+    (zju's Stribeck pair, docs/identification.md)."""
     check_supported(rig)
     params = with_command_delay(load_identification_params(rig, config, bounds), command_delay_samples)
     overrides = dict(overrides or {})
@@ -169,6 +183,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     unknown = [n for n in params.estimate.names if n not in flat]
     if unknown:
         raise ParameterError(f"estimate.names: the {rig} plant has no parameter {unknown[0]!r}")
+    check_profile(profile, params)  # before any reading
     interface = rig_interface(rig)
     recording = read_recording(bag, rig, params)
     predictor_type.check_excitation(recording, interface, params)
@@ -181,7 +196,7 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
     start = {n: float(flat[n]) for n in params.estimate.names}
     units = {name: unit for name, _, unit, _ in describe(type(start_params))}
     result, fitted_starts = fitting.fit(problem_of(predictor), start, units, params, predictor.signals,
-                                        predictor.ORDERED, predictor.calibration_terms())
+                                        predictor.ORDERED, predictor.calibration_terms(), profile)
     predictions = []
     for rec in (recording, *validations):
         p = predictor if rec is recording else predictor_type(rec, overrides, params)
@@ -192,6 +207,10 @@ def identify(bag: str | Path, rig: str, *, overrides: Mapping[str, Any] | None =
                                 values)
             predictions.append(Prediction(label, str(rec.path), rec.t, p.measured, p.predict(values, starts),
                                           p.predicted, p.CHANNELS, params.window_samples))
+    notes += [f"{e.name}'s profile interval is [{e.profile.low:.4g}, {e.profile.high:.4g}] {e.unit}"
+              + (" (open: a bound of the fit reached)" if e.profile.open_low or e.profile.open_high else "")
+              + f", the linearised one [{e.low:.4g}, {e.high:.4g}] ({e.profile.refits} refits)"
+              for e in result.estimates if e.profile is not None]
     notes += [f"{e.name} is not identifiable from this bag: its {result.confidence:.0%} interval half-width "
               f"{e.half_width:.3g} {e.unit} exceeds its value {e.value:.3g}"
               + (f" and the resolution {e.resolution:.3g} {e.unit}" if e.signed else "") for e in result.estimates

@@ -55,7 +55,9 @@ def markdown(ident: Identification, data: dict[str, Any], figures: dict[str, str
              f"| parameter | start | estimate | {level} interval | unit | |", "|---|---|---|---|---|---|"]
     for e in result.estimates:
         flag = "**not identifiable**" if not e.identifiable else ("at a bound" if e.at_bound else "")
-        lines.append(f"| `{e.name}` | {e.start:.4g} | {e.value:.4g} | +- {e.half_width:.3g} | {e.unit} | {flag} |")
+        interval = f"+- {e.half_width:.3g}" if e.profile is None else (
+            f"+- {e.half_width:.3g} (profile [{e.profile.low:.4g}, {e.profile.high:.4g}])")
+        lines.append(f"| `{e.name}` | {e.start:.4g} | {e.value:.4g} | {interval} | {e.unit} | {flag} |")
     lines += ["", "Interval inflation tau per signal (residual autocorrelation): "
               + ", ".join(f"{k} {v:.2f}" for k, v in result.inflation.items()), "",
               "| bag | model | signal | RMS | mean | std | autocorrelation lag 1, 5, window |",

@@ -37,7 +37,8 @@ class SeedResult:
     def rows(self) -> list[dict[str, Any]]:
         return [{"parameter": e.name, "true": self.truth[e.name], "start": e.start, "estimate": e.value,
                  "half_width": e.half_width, "unit": e.unit, "identifiable": e.identifiable,
-                 "inside": bool(e.low <= self.truth[e.name] <= e.high)} for e in self.identification.result.estimates]
+                 "profile": None if e.profile is None else [e.profile.low, e.profile.high],
+                 "inside": e.holds(self.truth[e.name])} for e in self.identification.result.estimates]
 
     def prediction_rms(self) -> dict[str, dict[str, dict[str, float]]]:
         """{bag kind: {model: {signal: RMS}}}, bag kinds 'fit' and 'other'."""
@@ -86,11 +87,13 @@ def flow(mapping: dict[str, Any]) -> str:
 
 def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, fit_args: Sequence[str],
                   other_args: Sequence[str], known: dict[str, Any] | None = None, *, scenario: str = "mismatch",
-                  config: str | Path | None = None, command_delay_samples: int | None = None) -> SeedResult:
+                  config: str | Path | None = None, command_delay_samples: int | None = None,
+                  profile: Sequence[str] = ()) -> SeedResult:
     """Record (into ``runs``) the identification run and another trajectory on the ``scenario`` draw ``seed``
     (noise on, the other run with another noise seed; ``known`` plant parameters pinned after the draw),
     identify from the first (told ``known``, with the identification ``config`` and ``command_delay_samples``),
-    predict the second, and write the report with the truth into ``out``."""
+    predict the second, and write the report with the truth into ``out``. ``profile``: the fitted names
+    given profile-likelihood intervals (:func:`.identify.identify`), which the truth is then checked against."""
     if scenario not in VALIDATION_SCENARIOS:
         raise ParameterError(f"validation scenario {scenario!r} is not one of {list(VALIDATION_SCENARIOS)}")
     known = dict(known or {})
@@ -102,7 +105,7 @@ def validate_seed(rig: str, seed: int, out: Path, runs: Path, spec_of: SpecOf, f
     other_bag = record(spec_of([*other_args, *base, "--plant-overrides",
                                 flow({**known, **predictor.NOISE, **other_sensors})], runs / "other_run"))
     ident = identify(fit_bag, rig, overrides=known, config=config, validation=[other_bag],
-                     command_delay_samples=command_delay_samples)
+                     command_delay_samples=command_delay_samples, profile=profile)
     truth = truth_of(fit_bag, rig)
     write_report(ident, out, truth)
     return SeedResult(seed, ident, truth)
@@ -127,8 +130,9 @@ def summary_markdown(results: Sequence[SeedResult]) -> str:
              "|---|---|---|---|---|---|---|"]
     for r in results:
         for row in r.rows():
+            profile = "" if row["profile"] is None else " (profile [{:.4g}, {:.4g}])".format(*row["profile"])
             lines.append(f"| {r.seed} | `{row['parameter']}` | {row['true']:.4g} | {row['estimate']:.4g} | "
-                         f"{row['half_width']:.3g} {row['unit']} | {'yes' if row['inside'] else '**no**'} | "
+                         f"{row['half_width']:.3g} {row['unit']}{profile} | {'yes' if row['inside'] else '**no**'} | "
                          f"{'yes' if row['identifiable'] else 'no'} |")
     channels = results[0].identification.predictions[0].channels if results else ()
     lines += ["", "| seed | bag | model | " + " | ".join(f"{c} RMS [{UNITS[c][0]}]" for c in channels) + " |",
