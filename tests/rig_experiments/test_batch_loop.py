@@ -26,6 +26,9 @@ STEP = th.Case("step 0.25 m", "step", 0.25, 3.0)
 # a plant that diverges in its fifth period: one RK4 step per period on a 0.1 ml cap-side dead volume
 DIVERGING = {"integrator.max_substep": 0.00116, "cylinder.dead_volume_cap": 1e-7}
 DIVERGED_PERIOD = 4
+# N m; drive limits below the about 64 and 16 N m the laws hold the arm with on liu2021's first case: the clamp acts
+TORQUE_LIMITS_NM = [40.0, 10.0]
+DISTURBANCE_PEAK_S = 6.0  # s; Table 5's Gaussian peaks at 5 s (liu2021's curve 1): a run past it
 
 
 def _plants(rig: str = "hust") -> list[dict[str, Any]]:
@@ -110,6 +113,89 @@ def test_zju_plants_equal_their_single_loops() -> None:
         assert_same(result, _single("zju", "c1", overrides, reference, 1000), TRUTH_NAMES)
 
 
+def _liu_runs(case: str, period: float) -> tuple[Any, dict[str, Any], dict[str, Any], tuple[float, ...]]:
+    """liu2021_fetsm.simulate's pieces of ``case`` at ``period``: the reference, law and plant overrides, start."""
+    from rig_experiments.studies import liu2021_fetsm as fs
+
+    study = fs.load_study_params()
+    return (fs.reference(study, case), {"period": period, "velocity.estimator": study.velocity},
+            {**fs.plant_overrides(study, case), "period": period}, tuple(study.case(case).start))
+
+
+@pytest.mark.parametrize("law", ["fetsm", "esm"])
+def test_two_link_plants_equal_their_single_loops(law: str) -> None:
+    """The arm as liu2021_fetsm.simulate runs it (torques as computed, a period override, the study's
+    diagnostic one, a tuple start): Table 5's time-dependent disturbances (each plant's from its own time, one
+    plant's scaled), the models' torque clamp (one plant's drives weaker), the mismatch draws' masses. The
+    encoders are noise-free (nothing to seed); one plant gets a coarser one."""
+    from plant_nodes.models.two_link_batch import TRUTH_NAMES
+    from rig_experiments.studies import liu2021_fetsm as fs
+    from rig_experiments.studies import liu2021_fetsm_robustness as lr
+
+    case = fs.CASES[0]
+    reference, law_overrides, base, start = _liu_runs(case, lr.load_robustness_params().diagnostics.period)
+    study = fs.load_study_params()
+    plants = [base, *({**base, **draw_scenario("two_link", "mismatch", s, 1.0).overrides} for s in (1, 2)),
+              {**base, **lr.disturbance_scaled(study, case, 2.0), "encoders.counts_per_rev": 4096},
+              {**base, "actuator.torque_max": TORQUE_LIMITS_NM}]
+    n = round(DISTURBANCE_PEAK_S / base["period"])
+    laws = [make_controller("two_link", law, law_overrides) for _ in plants]
+    results = run_closed_loops("two_link", laws, reference, n_periods=n, plant_overrides=plants, x0=start,
+                               actuator="ideal")
+    for result, overrides in zip(results, plants, strict=True):
+        single = run_closed_loop(Rig.build("two_link", overrides=overrides, actuator="ideal"),
+                                 make_controller("two_link", law, law_overrides), reference, n_periods=n, x0=start)
+        assert_same(result, single, TRUTH_NAMES)
+    assert not np.array_equal(results[0].truth["disturbance1"], results[3].truth["disturbance1"])
+    assert np.abs(results[0].truth["disturbance1"]).max() > 0.0  # the disturbance acts in the window
+    assert (np.abs(results[4].u) > TORQUE_LIMITS_NM).any(axis=0).all()  # the model clamped both joints' torques
+
+
+def test_two_link_plants_from_their_own_starts() -> None:
+    """A list of one (q1, q2) start per plant, each plant's the single loop's from it."""
+    from rig_experiments.studies import liu2021_fetsm as fs
+
+    reference, law_overrides, base, start = _liu_runs(fs.CASES[0], 0.001)
+    starts = [start, tuple(q + 0.01 for q in start)]
+    laws = [make_controller("two_link", "fetsm", law_overrides) for _ in starts]
+    results = run_closed_loops("two_link", laws, reference, n_periods=500, plant_overrides=[base] * 2, x0=starts,
+                               actuator="ideal")
+    for result, x0 in zip(results, starts, strict=True):
+        single = run_closed_loop(Rig.build("two_link", overrides=base, actuator="ideal"),
+                                 make_controller("two_link", "fetsm", law_overrides), reference, n_periods=500,
+                                 x0=x0)
+        assert_same(result, single, results[0].truth.keys())
+    assert results[0].truth["q1"][0] != results[1].truth["q1"][0]
+
+
+@pytest.mark.parametrize("run", ["ismc_lugre", "ctc_pd_lugre"])
+def test_autarep_plants_equal_their_single_loops(run: str) -> None:
+    """The arm as ali2021_autarep.simulate runs it (torques as computed, from q = 0): friction and full mismatch
+    draws, a payload, the tool accelerometer on with its noise seeded per plant (its truth needs each plant's
+    kinematics; the laws read the encoders only), the start a number for every joint."""
+    from controller_nodes.joint_references import JointLimits
+    from rig_experiments.studies import ali2021_autarep as aa
+    from rig_experiments.studies import ali2021_autarep_robustness as ar
+
+    noisy = {"sensors.accelerometer.enabled": True, "sensors.accelerometer.noise": True}
+    draws = [{}, ar.friction_draw(1, 1.0), {**ar.friction_draw(2, 2.0, "all"), "robot.payload": 1.0}]
+    plants = [{**d, **noisy, "sensors.seed": 10 + i} for i, d in enumerate(draws)]
+    model = Rig.build("autarep", actuator="ideal").model
+    case = aa.Case("elbow step", "step", 2, aa.ERROR_TIME_S)
+    reference = case.reference(JointLimits(aa.JOINTS, tuple(model.lower), tuple(model.upper)))
+    controller, overrides = aa.RUNS[run]
+    laws = [make_controller("autarep", controller, overrides) for _ in plants]
+    n = round(case.duration_s / laws[0].spec.period_s)
+    results = run_closed_loops("autarep", laws, reference, n_periods=n, plant_overrides=plants, x0=0.0,
+                               actuator="ideal")
+    for result, o in zip(results, plants, strict=True):
+        single = run_closed_loop(Rig.build("autarep", overrides=o, actuator="ideal"),
+                                 make_controller("autarep", controller, overrides), reference, n_periods=n, x0=0.0)
+        assert_same(result, single)
+    assert "tool_fx" in results[0].truth  # the tool's truth, which the accelerometer needs, per plant
+    assert not np.array_equal(results[0].u, results[1].u)
+
+
 def test_a_diverged_plant_raises_by_default_naming_it_and_the_period() -> None:
     plants = [{}, DIVERGING, {}]
     with pytest.raises(PlantDivergedError, match=rf"in period {DIVERGED_PERIOD} .*plants \[1\] diverged"):
@@ -152,8 +238,10 @@ def _mss(n: int = 1, **overrides: Any) -> list[Any]:
      r"the controllers' period 0.002 s is not the rig's 0.00116 s"),
     (lambda: run_closed_loops("hust", _mss(1) * 2, STEP.reference(STROKE_M), n_periods=10),
      "a controller instance appears twice"),
-    (lambda: run_closed_loops("two_link", _mss(1), STEP.reference(STROKE_M), n_periods=10),
-     "rig 'two_link' has no batch closed loop"),
+    (lambda: run_closed_loops("sandia", _mss(1), STEP.reference(STROKE_M), n_periods=10),
+     "rig 'sandia' has no batch closed loop"),
+    (lambda: run_closed_loops("hust", _mss(2), STEP.reference(STROKE_M), n_periods=10, x0=[0.0] * 3),
+     "x0 is a list of 3 starts for 2 plants"),
     (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10, io_timing_profile="rig"),
      "ideal I/O timing only, got profile 'rig'"),
     (lambda: run_closed_loops("hust", _mss(1), STEP.reference(STROKE_M), n_periods=10,

@@ -17,11 +17,15 @@ computes each plant's period with the single model's compiled step, the sensor b
 noise from its own generator as the single bank does, and the command path is
 :class:`~plant_nodes.command_guard.CommandGuard`'s (a non-finite command rejected and the last held, the
 clamp, round-half-even DAC) as array code, as :class:`~rig_experiments.gym_vector.RigVectorEnv` has it.
-The truth recorded is the batch's truth signals (zju: not the chamber temperatures nor the spool).
+The truth recorded is the batch's truth signals (zju: not the chamber temperatures nor the spool;
+two_link: not the energy; autarep: the tool's only with the accelerometer on).
 
-Only what the batch reproduces runs: the rigs of :data:`LOOP_RIGS` with the ideal I/O timing (the command
-of sample k applies at t_k for one whole period), no faults, and plants the batch takes (hust: no valve
-dead time). Anything else is refused with a ParameterError naming it; run :func:`run_closed_loop` per plant.
+Only what the batch reproduces runs: the rigs of :data:`LOOP_RIGS` (hust, zju, two_link with its
+time-dependent disturbance, each plant's from its own time, and autarep with or without the tool
+accelerometer; the arms' torque limits are the models' own, in the batch as in the single plant) with the
+ideal I/O timing (the command of sample k applies at t_k for one whole period), no faults, and plants the
+batch takes (hust: no valve dead time). Anything else is refused with a ParameterError naming it; run
+:func:`run_closed_loop` per plant.
 
 A plant that diverges is frozen by the batch. ``on_diverged="raise"`` (the default, as the single loop
 raises) raises PlantDivergedError naming the plants and the period; ``"truncate"`` lets the others finish
@@ -50,7 +54,8 @@ from plant_nodes.scenarios import ScenarioChoice, draw_choice
 from rig_experiments.closed_loop import PERIOD_TOLERANCE_S, ClosedLoopResult
 from rig_experiments.gym_vector import BATCH_FORMS, is_ideal_timing
 
-LOOP_RIGS = ("hust", "zju")  # the rigs whose batch loop is checked against run_closed_loop, bit for bit
+# the rigs whose batch loop is checked against run_closed_loop, bit for bit (tests/rig_experiments/test_batch_loop.py)
+LOOP_RIGS = ("hust", "zju", "two_link", "autarep")
 OnDiverged = Literal["raise", "truncate"]
 ON_DIVERGED = ("raise", "truncate")
 
@@ -114,8 +119,9 @@ def run_closed_loops(rig: str, controllers: Sequence[ControlLaw], reference: Ref
 
     ``controllers`` holds one law instance per plant (never shared: each keeps its own state), all of one
     period, the rig's; ``plant_overrides`` one mapping of dotted plant parameters per plant (None: the
-    YAML's plant for all); ``reference`` one for all or one per plant; ``x0`` one position for all (or one
-    per plant; None: the model's default start). ``record_truth``, ``record_signals`` and ``actuator`` as
+    YAML's plant for all); ``reference`` one for all or one per plant; ``x0`` one start for all (a number,
+    or a tuple of one value per axis, as run_closed_loop takes it), a list of one start per plant, or None
+    (the model's default start). ``record_truth``, ``record_signals`` and ``actuator`` as
     for :func:`~rig_experiments.closed_loop.run_closed_loop` and :meth:`plant_nodes.rig.Rig.build`.
     ParameterError for an unsupported rig, timing or plant, no controllers, lists of different lengths, mixed
     periods or a law reading a channel the rig lacks.
@@ -137,7 +143,7 @@ def run_closed_loops(rig: str, controllers: Sequence[ControlLaw], reference: Ref
         raise ParameterError(f"run_closed_loops: the {rig} batch cannot take these plants ({exc}); run "
                              "run_closed_loop per plant") from None
     truth_names = form.truth_names if form.truth_names is not None else batch.truth_names
-    distinct, plants = _plants(controllers, references, tuple(type(sensors).NAMES), tuple(truth_names),
+    distinct, plants = _plants(controllers, references, _sensor_names(sensors), tuple(truth_names),
                                record_signals)
     path = CommandPath.of(rig_interface(rig).command, actuator)
     _check_outputs(controllers, path.safe.size)
@@ -210,6 +216,13 @@ def _check_outputs(controllers: Sequence[ControlLaw], channels: int) -> None:
                                  f"command {channels} channels")
 
 
+def _sensor_names(sensors: Any) -> tuple[str, ...]:
+    """The channels of a sensor batch's readings: its own ``names`` where they depend on its plants (autarep's,
+    with the tool accelerometer or without), else its class's ``NAMES``."""
+    names = getattr(sensors, "names", None)
+    return tuple(names if names is not None else type(sensors).NAMES)
+
+
 def _plants(controllers: Sequence[ControlLaw], references: Sequence[Reference], sensor_names: tuple[str, ...],
             truth_names: tuple[str, ...], record_signals: bool) -> tuple[list[Reference], list[_Plant]]:
     """The distinct references and each plant's loop. A law's input comes from the sensors if they read it,
@@ -235,12 +248,21 @@ def _plants(controllers: Sequence[ControlLaw], references: Sequence[Reference], 
 
 # -- the loop --------------------------------------------------------------------------------------------
 def _reset(batch: Any, x0: Any) -> None:
-    """Every plant to rest at ``x0`` as Rig.reset puts its model (None: the model's default start)."""
-    if x0 is None:
-        for i in range(len(batch)):
-            batch.reset_plant(i)
+    """Every plant to rest at ``x0`` as Rig.reset puts its model: a list, one start per plant; anything else
+    (a number, a tuple of one value per axis, None for the model's default start) the start of every plant.
+    Each plant's model gets its start as the single rig's model gets it, by ``reset_plant``: the batches' own
+    ``reset`` reads an (N,) array as one value per plant, which a 2- or 5-joint start would be taken for in
+    a batch of 2 or 5 plants."""
+    n = len(batch)
+    if isinstance(x0, list):
+        if len(x0) != n:
+            raise ParameterError(f"run_closed_loops: x0 is a list of {len(x0)} starts for {n} plants: give one "
+                                 "start per plant in a list, or one start for all (a number or a tuple)")
+        for i, start in enumerate(x0):
+            batch.reset_plant(i, start)
     else:
-        batch.reset(x0)
+        for i in range(n):
+            batch.reset_plant(i, x0)
 
 
 def _run(batch: Any, sensors: Any, timed: bool, path: CommandPath, plants: list[_Plant],
