@@ -5,6 +5,8 @@ Runs the study of :mod:`rig_experiments.studies.liu2021_fetsm_robustness` (param
 ``--out``: ``robustness.json`` (every run's figures, Table 8 paper / ours / ratio, the curves),
 ``robustness.md``, ``table8_errors.png`` (abs(e) against time with Table 8's windows, the paper's Fig. 7)
 and ``robustness_curves.png`` (the overall Table 8 figure of each law against each mismatch axis).
+The runs of a law, a case and a period run as one batch of arms (``--per-run``: one run at a time; the
+same rows).
 
     .venv/bin/python scripts/fetsm_robustness.py --out docs/figures/fetsm_robustness
 """
@@ -34,10 +36,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_common_arguments(parser, "mass draws per magnitude instead of the YAML's")
     parser.add_argument("--axes", type=_axes, default=lr.AXES, help=f"comma-separated, of {','.join(lr.AXES)}")
+    parser.add_argument("--per-run", action="store_true",
+                        help="one closed loop per run instead of the runs of a law, a case and a period as one batch")
     args = parser.parse_args(argv)
     params = checked_params(parser, args, lr.load_robustness_params, {"masses.seeds": args.seeds} if args.seeds else {})
     start = time.monotonic()
-    runs = lr.run_study(params, args.processes, args.axes)
+    runs = lr.run_study(params, args.processes, args.axes, batched=not args.per_run)
     t8, curves = lr.table8(runs), lr.curves(runs)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "robustness.json").write_text(json.dumps(

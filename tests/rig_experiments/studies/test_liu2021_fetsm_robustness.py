@@ -7,6 +7,8 @@ aggregation, and the CLI's errors.
 
 from __future__ import annotations
 
+import inspect
+import json
 import math
 import subprocess
 import sys
@@ -108,6 +110,33 @@ def test_tables_aggregate_the_runs() -> None:
     [row] = lr.curves(runs)["masses"]
     assert row["fetsm"]["table8"] == {"median": 6.75, "min": 4.5, "max": 9.0}
     assert row["fetsm_beats_etsm"] == 0.0 and row["fetsm_beats_esm"] == 1.0
+
+
+def _slice(params: lr.RobustnessParams) -> list[dict]:
+    """Curve 1's runs of the nominal plant, two mass magnitudes of two draws each, a payload and a scaled
+    disturbance (FETSM and ESM) and the FETSM layer diagnostic, every run at the rig's period (the study's
+    diagnostic one: a tenth of the samples of the study's)."""
+    items = lr.specs(params, ("nominal", "masses", "payload", "diagnostics", "disturbance"), ("fetsm", "esm"))
+    period = params.diagnostics.period
+    return [{**s, "period": period} for s in items if s["case"] == "curve1" and s["axis"] != lr.DIAGNOSTIC_PERIOD]
+
+
+def test_batched_study_rows_equal_the_per_run_path() -> None:
+    """run_specs' batches (the runs of a law, a case and a period as the plants of one batch) give the
+    per-run path's rows (liu2021_fetsm.simulate per run), in its order, bit for bit."""
+    params = lr.load_robustness_params(overrides={"masses.magnitudes": [0.1, 0.25], "masses.seeds": 2,
+                                                  "payloads": [0.1], "disturbance_scales": [1.5]})
+    items = _slice(params)
+    assert {s["axis"] for s in items} == {"nominal", "masses", "payload", lr.DIAGNOSTIC_LAYER, "disturbance"}
+    assert len(lr._parts(items)) == 3  # FETSM, ESM, and FETSM with the diagnostic layer: three batches
+    batched = lr.run_specs(items, processes=1)
+    per_run = lr.run_specs(items, processes=1, batched=False)
+    assert [(r["law"], r["axis"], r["magnitude"], r["seed"]) for r in batched] == [
+        (s["law"], s["axis"], s["magnitude"], s["seed"]) for s in items]
+    assert json.dumps(batched) == json.dumps(per_run)  # every float's repr, the nominal runs' traces too
+    figures = [json.dumps([r["table8"], r["average_error_rad"]]) for r in batched]
+    assert len(set(figures)) == len(figures)  # every run differs, so a plant given another's draw would show
+    assert inspect.signature(lr.run_study).parameters["batched"].default is True  # unless told otherwise
 
 
 @pytest.mark.parametrize(("argv", "message"), [

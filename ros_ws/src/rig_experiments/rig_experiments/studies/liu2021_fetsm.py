@@ -169,8 +169,13 @@ def simulate(study: StudyParams, controller: str, case: str, *, period: float | 
     # The paper's simulation: torques applied as computed (no range check), at the study's period.
     rig = Rig.build(RIG, overrides={**plant_overrides(study, case), **(plant or {}), "period": h}, actuator="ideal",
                     scenario=scenario)
-    n = math.floor(study.duration / h + 1e-9)  # samples t_k = k h < duration: the curves' span
-    return run_closed_loop(rig, law, reference(study, case), n_periods=n, x0=tuple(study.case(case).start))
+    return run_closed_loop(rig, law, reference(study, case), n_periods=n_periods(study, h),
+                           x0=tuple(study.case(case).start))
+
+
+def n_periods(study: StudyParams, period: float) -> int:
+    """A run's samples at ``period`` (s): t_k = k h < duration, the curves' span."""
+    return math.floor(study.duration / period + 1e-9)
 
 
 # ---- metrics --------------------------------------------------------------------------------------

@@ -11,13 +11,20 @@ Table 8, "the averages of the maximum error caused by disturbances", is read thr
 - ``intervals``: the mean over the curve's intervals (Tables 1-4) of the maximum abs(e_j) after ``settle``.
 
 The mismatch: the plant's masses m1, m2 drawn in nominal (1 +/- m) per seed, a payload added to m2, and
-Table 5's disturbance amplitudes scaled; the laws keep their nominal model and kappa. Every run is one
-:func:`liu2021_fetsm.simulate` at the study's period (0.1 ms, full state), in worker processes.
+Table 5's disturbance amplitudes scaled; the laws keep their nominal model and kappa. Every run is
+:func:`liu2021_fetsm.simulate`'s closed loop at the study's period (0.1 ms, full state), in worker processes.
+
+:func:`run_study` runs the runs of one law (with its overrides), one case and one period together, as the
+plants of one batch (:func:`rig_experiments.batch_loop.run_closed_loops`: one compiled call per period for
+the arms, the laws in a loop), each built and run as ``simulate`` builds and runs it; every row equals the
+per-run path's (``batched=False``: one :func:`run_one` a run), bit for bit
+(tests/rig_experiments/studies/test_liu2021_fetsm_robustness.py).
 """
 
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -26,9 +33,12 @@ from typing import Any
 import numpy as np
 
 from controller_nodes.errors import ParameterError
+from controller_nodes.registry import make_controller
 from msgs_bridge.params import load_parameters, param
 from msgs_bridge.share import config_file
 from plant_nodes.models.two_link import load_two_link_params
+from rig_experiments.batch_loop import run_closed_loops
+from rig_experiments.closed_loop import ClosedLoopResult
 from rig_experiments.metrics import average_error
 from rig_experiments.studies import liu2021_fetsm as fs
 from rig_experiments.studies.mismatch_robustness import band_text, fraction_below, relative_draw, spread
@@ -174,9 +184,14 @@ def _curve_starts(study: fs.StudyParams, case: str) -> list[list[float]]:
 def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     """One run: ``spec`` = law, case, plant overrides, the Table 8 reading (a dict) and ``keep`` (the trace)."""
     study = fs.load_study_params()
-    reading = Table8Params(**spec["reading"])
     result = fs.simulate(study, spec["law"], spec["case"], period=spec.get("period"),
                          overrides=spec.get("law_overrides"), plant=spec["plant"])
+    return _row(spec, result, study)
+
+
+def _row(spec: Mapping[str, Any], result: ClosedLoopResult, study: fs.StudyParams) -> dict[str, Any]:
+    """A run's figures from its closed loop's result (the same whichever path ran it)."""
+    reading = Table8Params(**spec["reading"])
     e = fs.tracking_errors(result)
     delta = np.column_stack([result.truth["disturbance1"], result.truth["disturbance2"]])
     out = {"law": spec["law"], "case": spec["case"], "axis": spec["axis"], "magnitude": spec["magnitude"],
@@ -188,6 +203,39 @@ def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
         step = max(1, result.t.size // 5000)
         out["trace"] = {"t": result.t[::step].tolist(), "e": e[::step].T.tolist(), "delta": delta[::step].T.tolist()}
     return out
+
+
+def _group(spec: Mapping[str, Any]) -> tuple[str, str, float | None, str]:
+    """What the runs of one batch share: the law, its overrides, the case (reference, start) and the period."""
+    law_overrides = json.dumps(sorted((spec.get("law_overrides") or {}).items()))
+    return spec["law"], spec["case"], spec.get("period"), law_overrides
+
+
+def _parts(items: Sequence[Mapping[str, Any]]) -> list[list[int]]:
+    """Indices of the runs per batch (one law with its overrides, one case, one period), the largest first
+    (so that the worker processes finish together; a run at the rig's period is a tenth of one at the
+    study's)."""
+    groups: dict[tuple[str, str, float | None, str], list[int]] = {}
+    for i, spec in enumerate(items):
+        groups.setdefault(_group(spec), []).append(i)
+    study_period = fs.load_study_params().period
+    return sorted(groups.values(), key=lambda p: -len(p) / (items[p[0]].get("period") or study_period))
+
+
+def _run_part(part: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The rows of runs of one law and one case at one period, their plants one batch, each plant built and
+    run as :func:`liu2021_fetsm.simulate` builds and runs it (its law, plant overrides, period, start and
+    length); the laws' signals, which no row reads, not recorded."""
+    study = fs.load_study_params()
+    first = part[0]
+    case, h = first["case"], study.period if first.get("period") is None else first["period"]
+    law_overrides = {"period": h, "velocity.estimator": study.velocity, **(first.get("law_overrides") or {})}
+    laws = [make_controller(fs.RIG, first["law"], law_overrides) for _ in part]
+    plants = [{**fs.plant_overrides(study, case), **spec["plant"], "period": h} for spec in part]
+    results = run_closed_loops(fs.RIG, laws, fs.reference(study, case), n_periods=fs.n_periods(study, h),
+                               plant_overrides=plants, x0=tuple(study.case(case).start), actuator="ideal",
+                               record_signals=False)
+    return [_row(spec, result, study) for spec, result in zip(part, results, strict=True)]
 
 
 def specs(params: RobustnessParams, axes: Sequence[str] = AXES,
@@ -226,12 +274,26 @@ def specs(params: RobustnessParams, axes: Sequence[str] = AXES,
     return out
 
 
-def run_study(params: RobustnessParams, processes: int = 2,
-              axes: Sequence[str] = AXES,
-              laws: Sequence[str] = LAWS) -> list[dict[str, Any]]:
-    """Every run's figures (:func:`run_one`), in ``processes`` worker processes (1: in this one)."""
-    items = specs(params, axes, laws)
-    return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
+def run_study(params: RobustnessParams, processes: int = 2, axes: Sequence[str] = AXES,
+              laws: Sequence[str] = LAWS, batched: bool = True) -> list[dict[str, Any]]:
+    """Every run's figures (:func:`run_one`'s rows, in :func:`specs`' order), in ``processes`` worker processes
+    (1: in this one): the runs of one law, one case and one period as the plants of one batch, or one run at
+    a time (``batched=False``; the same rows)."""
+    return run_specs(specs(params, axes, laws), processes, batched)
+
+
+def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
+    """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
+    if not batched:
+        return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
+    parts = _parts(items)
+    work = [[items[i] for i in part] for part in parts]
+    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
+    rows: list[dict[str, Any]] = [{}] * len(items)
+    for part, part_rows in zip(parts, done, strict=True):
+        for i, row in zip(part, part_rows, strict=True):
+            rows[i] = row
+    return rows
 
 
 # ---- tables ------------------------------------------------------------------------------------------
