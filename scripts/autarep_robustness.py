@@ -3,7 +3,8 @@
 Runs the study of :mod:`rig_experiments.studies.ali2021_autarep_robustness` (parameters: node
 ``autarep_robustness`` of ``rig_experiments/config/robustness.yaml``) on worker processes and writes to
 ``--out``: ``robustness.json`` (every run's metrics and the advantage of compensation per mismatch),
-``robustness.md`` and ``compensation_advantage.png``.
+``robustness.md`` and ``compensation_advantage.png``. The draws of a law and a case run as one batch of
+arms (``--per-run``: one run at a time; the same rows).
 
     .venv/bin/python scripts/autarep_robustness.py --out docs/figures/autarep_robustness
 """
@@ -25,12 +26,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_common_arguments(parser, "draws per scale instead of the YAML's")
     parser.add_argument("--scales", type=scales, help="mismatch scenario scales, comma-separated, each > 0")
+    parser.add_argument("--per-run", action="store_true",
+                        help="one closed loop per run instead of the draws of a law and a case as one batch")
     args = parser.parse_args(argv)
     overrides = {k: v for k, v in (("friction.seeds", args.seeds), ("friction.scales", args.scales))
                  if v is not None}
     params = checked_params(parser, args, ar.load_robustness_params, overrides)
     start = time.monotonic()
-    runs = ar.run_study(params, args.processes)
+    runs = ar.run_study(params, args.processes, batched=not args.per_run)
     adv = ar.advantage(runs)
     args.out.mkdir(parents=True, exist_ok=True)
     lost = {p: {f: ar.lost_from(rows) for f, rows in per.items()} for p, per in adv.items()}

@@ -7,6 +7,8 @@ advantage table built from it, and the CLI's errors.
 
 from __future__ import annotations
 
+import inspect
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -40,6 +42,23 @@ def test_friction_draws_are_the_scenarios_friction_within_its_scaled_ranges() ->
         ar.load_robustness_params(overrides={"friction.draw": "bogus"})
     with pytest.raises(ParameterError, match="payloads"):
         ar.load_robustness_params(overrides={"payloads": [-0.5]})
+
+
+def test_batched_study_rows_equal_the_per_run_path() -> None:
+    """run_specs' batches (the draws of a law and a case, with and without the payload, as the plants of one
+    batch) give the per-run path's rows (ali2021_autarep.simulate per run), in its order, bit for bit."""
+    params = ar.load_robustness_params(overrides={**SHORT, "friction.seeds": 2, "friction.draw": "all",
+                                                  "payloads": [0.0, 1.0]})
+    items = ar.specs(params)
+    assert len(ar._parts(items)) == 4  # two laws x two cases
+    batched = ar.run_specs(items, processes=1)
+    per_run = ar.run_specs(items, processes=1, batched=False)
+    assert [(r["law"], r["case"], r["magnitude"], r["seed"], r["payload"]) for r in batched] == [
+        (s["law"], s["case"].name, s["magnitude"], s["seed"], s["payload"]) for s in items]
+    assert json.dumps(batched) == json.dumps(per_run)  # every float's repr
+    figures = [json.dumps(r["metrics"]) for r in batched]
+    assert len(set(figures)) == len(figures)  # every run differs, so a plant given another's draw would show
+    assert inspect.signature(ar.run_study).parameters["batched"].default is True  # unless told otherwise
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,11 @@ keeps the torque constant too); the mismatch magnitude is the scenario's ``scale
 1 = the cited ranges, 2 = twice as far), ``seeds`` draws per scale, each with and without the payload.
 The controllers keep Table 1. Cases: the
 0.1 rad elbow step (Fig. 5; 2 % settling, error at 1 s, IAE) and the 0.1 rad, 0.016 Hz waist sine
-(Fig. 6; max and RMS error after 1 s), each run by :func:`ali2021_autarep.simulate` on worker processes.
+(Fig. 6; max and RMS error after 1 s), each run as :func:`ali2021_autarep.simulate` runs it, on worker
+processes: :func:`run_study` runs the draws of one law and one case (every scale, seed and payload)
+together, as the plants of one batch (:func:`rig_experiments.batch_loop.run_closed_loops`: one compiled
+call per period for the arms, the laws in a loop); every row equals the per-run path's (``batched=False``:
+one :func:`run_one` a run), bit for bit (tests/rig_experiments/studies/test_ali2021_autarep_robustness.py).
 The advantage of compensation is the ratio ISMC / ISMC + LuGre of each figure (> 1: compensation better).
 """
 
@@ -21,11 +25,15 @@ from pathlib import Path
 from typing import Any
 
 from controller_nodes.errors import ParameterError
+from controller_nodes.joint_references import JointLimits, JointReference
+from controller_nodes.registry import make_controller
 from msgs_bridge.params import load_parameters, param
 from msgs_bridge.share import config_file
 from plant_nodes.models.autarep import load_autarep_params
 from plant_nodes.rig import Rig
 from plant_nodes.scenarios import draw_scenario
+from rig_experiments.batch_loop import run_closed_loops
+from rig_experiments.closed_loop import ClosedLoopResult
 from rig_experiments.studies import ali2021_autarep as aa
 from rig_experiments.studies.mismatch_robustness import band_text, spread
 from rig_experiments.studies.tables import markdown_table
@@ -101,8 +109,47 @@ def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     """One run: ``spec`` = law, case (an ali2021_autarep.Case), magnitude (the scale), seed, payload, plant
     overrides."""
     result = aa.simulate(functools.partial(build_plant, spec["plant"]), spec["case"], spec["law"])
+    return _row(spec, result)
+
+
+def _row(spec: Mapping[str, Any], result: ClosedLoopResult) -> dict[str, Any]:
+    """A run's row: its spec with the case's name, and its metrics (the same whichever path ran it)."""
     m = aa.case_metrics(result, spec["case"])
     return {**{k: v for k, v in spec.items() if k != "case"}, "case": spec["case"].name, "metrics": m}
+
+
+def _parts(items: Sequence[Mapping[str, Any]]) -> list[list[int]]:
+    """Indices of the runs per batch (one law, one case), the longest first (so that the worker processes
+    finish together)."""
+    groups: dict[tuple[str, str], list[int]] = {}
+    for i, spec in enumerate(items):
+        groups.setdefault((spec["law"], spec["case"].name), []).append(i)
+    return sorted(groups.values(), key=lambda p: -len(p) * items[p[0]]["case"].duration_s)
+
+
+def _run_part(part: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The rows of runs of one law and one case, their plants one batch, each run as
+    :func:`ali2021_autarep.simulate` runs it (the law of its RUNS label, the reference on its rig's joint
+    limits, torques as computed, from rest at q = 0); the laws' signals, which no row reads, not recorded."""
+    law, case = part[0]["law"], part[0]["case"]
+    controller, overrides = aa.RUNS[law]
+    laws = [make_controller(aa.RIG, controller, overrides) for _ in part]
+    plants = [dict(spec["plant"]) for spec in part]
+    results = run_closed_loops(aa.RIG, laws, _references(case, plants),
+                               n_periods=round(case.duration_s / laws[0].spec.period_s), plant_overrides=plants,
+                               x0=0.0, actuator="ideal", record_signals=False)
+    return [_row(spec, result) for spec, result in zip(part, results, strict=True)]
+
+
+def _references(case: aa.Case, plants: Sequence[Mapping[str, Any]]) -> list[JointReference]:
+    """The case's reference on each plant's joint limits (simulate's, from its rig), one object per distinct
+    limits."""
+    limits = []
+    for overrides in plants:
+        model = build_plant(overrides).model
+        limits.append(JointLimits(aa.JOINTS, tuple(model.lower), tuple(model.upper)))
+    built = {lim: case.reference(lim) for lim in dict.fromkeys(limits)}
+    return [built[lim] for lim in limits]
 
 
 def specs(params: RobustnessParams) -> list[dict[str, Any]]:
@@ -119,10 +166,25 @@ def specs(params: RobustnessParams) -> list[dict[str, Any]]:
     return out
 
 
-def run_study(params: RobustnessParams, processes: int = 2) -> list[dict[str, Any]]:
-    """Every run's metrics (:func:`run_one`), on ``processes`` worker processes (1: in this one)."""
-    items = specs(params)
-    return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
+def run_study(params: RobustnessParams, processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
+    """Every run's metrics (:func:`run_one`'s rows, in :func:`specs`' order) on ``processes`` worker processes
+    (1: in this one): the draws of a law and a case as one batch, or one run at a time (``batched=False``;
+    the same rows)."""
+    return run_specs(specs(params), processes, batched)
+
+
+def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
+    """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
+    if not batched:
+        return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
+    parts = _parts(items)
+    work = [[items[i] for i in part] for part in parts]
+    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
+    rows: list[dict[str, Any]] = [{}] * len(items)
+    for part, part_rows in zip(parts, done, strict=True):
+        for i, row in zip(part, part_rows, strict=True):
+            rows[i] = row
+    return rows
 
 
 def _value(runs: Sequence[Mapping[str, Any]], law: str, case: str, figure: str, magnitude: float, seed: int,
