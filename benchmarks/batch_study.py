@@ -19,9 +19,22 @@ slice of it alternated in the same way: both rows, the nominal plant and ``--dra
 ``run_study(..., batched=False)`` and as one batch per controller and row; written to
 ``batch_study_zju.json``.
 
+``--study two_link`` and ``--study autarep`` measure the arms' studies the same way, by their ``run_specs``
+per run and batched, on one process, written to ``batch_study_two_link.json`` and
+``batch_study_autarep.json``:
+
+- two_link (:mod:`rig_experiments.studies.liu2021_fetsm_robustness`): curve 1 under FETSM at the study's
+  period (0.1 ms, 10.26 s a run), the nominal arm and ``--draws`` mass draws at each of the YAML's
+  magnitudes (default 1: six runs, one batch);
+- autarep (:mod:`rig_experiments.studies.ali2021_autarep_robustness`): the elbow step and the waist sine at
+  the YAML's lengths, ISMC with and without LuGre, the exact copy and ``--draws`` friction draws at scale 1,
+  each at the YAML's payloads (default 3 draws: 32 runs, four batches).
+
     python benchmarks/batch_study.py [--rounds 2] [--draws 6] [--step-seconds 2] [--full] [--processes 1]
         [--sizes 1,10,100] [--periods 1000]
     python benchmarks/batch_study.py --study zju [--rounds 2] [--draws 6] [--zju-seconds 4]
+    python benchmarks/batch_study.py --study two_link [--rounds 2] [--draws 1]
+    python benchmarks/batch_study.py --study autarep [--rounds 2] [--draws 3]
 """
 
 from __future__ import annotations
@@ -42,6 +55,8 @@ from plant_nodes.rig import Rig
 from plant_nodes.scenarios import draw_scenario
 from rig_experiments.batch_loop import run_closed_loops
 from rig_experiments.closed_loop import run_closed_loop
+from rig_experiments.studies import ali2021_autarep_robustness as ar
+from rig_experiments.studies import liu2021_fetsm_robustness as lr
 from rig_experiments.studies import meng2014_robustness as mr
 from rig_experiments.studies import tran2021_hust as th
 from rig_experiments.studies import tran2021_hust_robustness as hr
@@ -50,6 +65,9 @@ RESULTS = Path(__file__).resolve().parent / "results" / "batch_study.json"
 RESULTS_FULL = RESULTS.with_name("batch_study_full.json")  # --full
 RESULTS_ZJU = RESULTS.with_name("batch_study_zju.json")  # --study zju
 ZJU_SCALE = 1.0  # the slice's draws: the cited ranges
+AUTAREP_SCALE = 1.0  # the autarep slice's draws: the cited ranges
+TWO_LINK_LAW, TWO_LINK_CASE = "fetsm", "curve1"  # the two_link slice: the paper's law on Table 5's first case
+DEFAULT_DRAWS = {"hust": 6, "zju": 6, "two_link": 1, "autarep": 3}  # --draws unless given
 LAW = "mss_lugre"  # the printed MSS + LuGre: the observer's extra work on MSS's (the costlier paper law)
 SINE = th.Case(hr.FAST, "sine", 1.0, 2.0)
 STROKE_M = 0.3  # config/hust.yaml's cylinder.stroke
@@ -118,6 +136,41 @@ def zju_main(args: argparse.Namespace) -> int:
     return 0
 
 
+def two_link_items(draws: int) -> list[dict[str, Any]]:
+    """The two_link slice: curve 1, FETSM, the nominal arm and ``draws`` mass draws per YAML magnitude."""
+    params = lr.load_robustness_params(overrides={"masses.seeds": draws})
+    return [s for s in lr.specs(params, ("nominal", "masses"), (TWO_LINK_LAW,)) if s["case"] == TWO_LINK_CASE]
+
+
+def autarep_items(draws: int) -> list[dict[str, Any]]:
+    """The autarep slice: the exact copy and ``draws`` draws at scale 1, the YAML's payloads and lengths."""
+    params = ar.load_robustness_params(overrides={"friction.scales": [AUTAREP_SCALE], "friction.seeds": draws})
+    return ar.specs(params)
+
+
+def arm_main(args: argparse.Namespace) -> int:
+    """An arm study's slice per run against batched (run_specs on this process); figures to its JSON."""
+    module, items = (lr, two_link_items(args.draws)) if args.study == "two_link" else (ar, autarep_items(args.draws))
+    machine = machine_description()
+    module.run_specs(items[:1], processes=1)  # the batch's kernels compiled (or loaded) before any timing
+    module.run_specs(items[:1], processes=1, batched=False)
+
+    def timed(batched: bool) -> tuple[float, list[dict[str, Any]]]:
+        start = time.perf_counter()
+        rows = module.run_specs(items, processes=1, batched=batched)
+        return time.perf_counter() - start, rows
+
+    study = best_of_alternated(args.rounds, timed)
+    batches = len(module._parts(items))
+    print(f"{args.study} study slice: {len(items)} runs in {batches} batches: per run {study['per_run']:.2f} s, "
+          f"batched {study['batched']:.2f} s, x{study['per_run'] / study['batched']:.2f}")
+    write_figures({"machine": machine, "load_average_end": machine_description()["load_average"],
+                   "args": vars(args), "study": {"runs": len(items), "batches": batches, "seconds": study,
+                                                 "speedup": study["per_run"] / study["batched"]}},
+                  RESULTS.with_name(f"batch_study_{args.study}.json"))
+    return 0
+
+
 def plants(n: int) -> list[dict[str, Any]]:
     return [{**draw_scenario("hust", "mismatch", i, 1.0).overrides, "sensors.noise": True, "sensors.seed": i}
             for i in range(n)]
@@ -158,17 +211,23 @@ def time_laws(results: list[Any], periods: int) -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=2)
-    parser.add_argument("--draws", type=int, default=6, help="mismatch draws of the study slice (plus the copy)")
+    parser.add_argument("--draws", type=int, help="mismatch draws of the study slice (plus the copy; two_link: per "
+                        f"magnitude); default {DEFAULT_DRAWS}")
     parser.add_argument("--step-seconds", type=float, default=2.0, help="the slice's step run (the study's: 6 s)")
     parser.add_argument("--full", action="store_true", help="the whole study instead of the slice")
     parser.add_argument("--processes", type=int, default=1, help="worker processes of the study (1: this one)")
     parser.add_argument("--sizes", default="1,10,100", help="batch sizes of the loop measurement")
     parser.add_argument("--periods", type=int, default=1000, help="periods of the loop measurement")
-    parser.add_argument("--study", choices=("hust", "zju"), default="hust", help="which study (zju: its slice only)")
+    parser.add_argument("--study", choices=tuple(DEFAULT_DRAWS), default="hust",
+                        help="which study (all but hust: the study slice only)")
     parser.add_argument("--zju-seconds", type=float, default=4.0, help="the zju slice's runs (the study's: 20 s)")
     args = parser.parse_args()
+    if args.draws is None:
+        args.draws = DEFAULT_DRAWS[args.study]
     if args.study == "zju":
         return zju_main(args)
+    if args.study in ("two_link", "autarep"):
+        return arm_main(args)
     sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
     machine = machine_description()
     time_batch(plants(1), WARM_UP_PERIODS)
