@@ -196,6 +196,28 @@ def test_autarep_plants_equal_their_single_loops(run: str) -> None:
     assert not np.array_equal(results[0].u, results[1].u)
 
 
+def test_autarep_five_joint_start_is_every_plants_in_a_batch_of_five() -> None:
+    """A tuple of five angles is one start for every plant, as run_closed_loop takes it, also in a batch of five
+    plants (where AutarepBatch.reset would read an (N,) array as one angle per plant)."""
+    from controller_nodes.joint_references import JointLimits
+    from rig_experiments.studies import ali2021_autarep as aa
+    from rig_experiments.studies import ali2021_autarep_robustness as ar
+
+    start = aa.QUINTIC_GOAL  # the study's move's goal: inside the limits
+    plants = [ar.friction_draw(seed, 1.0) for seed in range(len(start))]
+    model = Rig.build("autarep", actuator="ideal").model
+    reference = aa.Case("quintic", "quintic", 0, aa.ERROR_TIME_S).reference(
+        JointLimits(aa.JOINTS, tuple(model.lower), tuple(model.upper)))
+    laws = [make_controller("autarep", "ismc_lugre") for _ in plants]
+    results = run_closed_loops("autarep", laws, reference, n_periods=200, plant_overrides=plants, x0=start,
+                               actuator="ideal")
+    for result, o in zip(results, plants, strict=True):
+        single = run_closed_loop(Rig.build("autarep", overrides=o, actuator="ideal"),
+                                 make_controller("autarep", "ismc_lugre"), reference, n_periods=200, x0=start)
+        assert_same(result, single, result.truth.keys())  # the joints' truth: the tool's needs the accelerometer on
+        assert_array_equal(result.truth["waist"][:1], [start[0]])
+
+
 def test_a_diverged_plant_raises_by_default_naming_it_and_the_period() -> None:
     plants = [{}, DIVERGING, {}]
     with pytest.raises(PlantDivergedError, match=rf"in period {DIVERGED_PERIOD} .*plants \[1\] diverged"):
