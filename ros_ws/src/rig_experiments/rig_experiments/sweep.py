@@ -108,6 +108,19 @@ def map_in_processes(function: Callable[[Item], Outcome], items: Sequence[Item],
 Files = dict[str, bytes]
 
 
+def rows_in_parts(items: Sequence[Item], parts: Sequence[Sequence[int]],
+                  run_part: Callable[[list[Item]], list[Outcome]], processes: int) -> list[Outcome]:
+    """``run_part`` on each part of ``items`` (a list of their indices, run together: a batch of plants), on
+    ``processes`` worker processes (1: in this one); its outcomes put back in ``items``' order."""
+    work = [[items[i] for i in part] for part in parts]
+    done = [run_part(w) for w in work] if processes == 1 else map_in_processes(run_part, work, processes)
+    rows: list[Any] = [None] * len(items)
+    for part, part_rows in zip(parts, done, strict=True):
+        for i, row in zip(part, part_rows, strict=True):
+            rows[i] = row
+    return rows
+
+
 def _run_on_worker(spec: ExperimentSpec, ship_files: bool) -> tuple[ExperimentResult, Files | None]:
     """One case on a Dask worker: :func:`_run_one` on this host's graph; its files too if ``ship_files``."""
     spec = dataclasses.replace(spec, extra_env={**WORKER_ENV, **spec.extra_env})

@@ -37,7 +37,7 @@ from rig_experiments.closed_loop import ClosedLoopResult
 from rig_experiments.studies import ali2021_autarep as aa
 from rig_experiments.studies.mismatch_robustness import band_text, spread
 from rig_experiments.studies.tables import markdown_table
-from rig_experiments.sweep import map_in_processes
+from rig_experiments.sweep import map_in_processes, rows_in_parts
 
 CONFIG, NODE = "robustness.yaml", "autarep_robustness"
 LAWS = ("ismc_lugre", "ismc")
@@ -177,14 +177,7 @@ def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: b
     """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
     if not batched:
         return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
-    parts = _parts(items)
-    work = [[items[i] for i in part] for part in parts]
-    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
-    rows: list[dict[str, Any]] = [{}] * len(items)
-    for part, part_rows in zip(parts, done, strict=True):
-        for i, row in zip(part, part_rows, strict=True):
-            rows[i] = row
-    return rows
+    return rows_in_parts(items, _parts(items), _run_part, processes)
 
 
 def _value(runs: Sequence[Mapping[str, Any]], law: str, case: str, figure: str, magnitude: float, seed: int,

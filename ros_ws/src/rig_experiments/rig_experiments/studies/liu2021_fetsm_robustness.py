@@ -43,7 +43,7 @@ from rig_experiments.metrics import average_error
 from rig_experiments.studies import liu2021_fetsm as fs
 from rig_experiments.studies.mismatch_robustness import band_text, fraction_below, relative_draw, spread
 from rig_experiments.studies.tables import markdown_table, ratio, significant
-from rig_experiments.sweep import map_in_processes
+from rig_experiments.sweep import map_in_processes, rows_in_parts
 
 LAWS = ("fetsm", "etsm", "esm")
 READINGS = ("peaks", "settled", "intervals")
@@ -286,14 +286,7 @@ def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: b
     """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
     if not batched:
         return [run_one(s) for s in items] if processes == 1 else map_in_processes(run_one, items, processes)
-    parts = _parts(items)
-    work = [[items[i] for i in part] for part in parts]
-    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
-    rows: list[dict[str, Any]] = [{}] * len(items)
-    for part, part_rows in zip(parts, done, strict=True):
-        for i, row in zip(part, part_rows, strict=True):
-            rows[i] = row
-    return rows
+    return rows_in_parts(items, _parts(items), _run_part, processes)
 
 
 # ---- tables ------------------------------------------------------------------------------------------

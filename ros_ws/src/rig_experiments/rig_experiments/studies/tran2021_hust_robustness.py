@@ -36,7 +36,7 @@ from rig_experiments.batch_loop import run_closed_loops
 from rig_experiments.studies import tran2021_hust as th
 from rig_experiments.studies.mismatch_robustness import band_text, fraction_below, spread
 from rig_experiments.studies.tables import markdown_table
-from rig_experiments.sweep import map_in_processes
+from rig_experiments.sweep import rows_in_parts
 
 CONFIG, NODE = "robustness.yaml", "hust_robustness"
 LAWS = th.CONTROLLERS  # mss, mss_lugre (printed), mss_lugre_tuned
@@ -131,13 +131,7 @@ def run_study(params: RobustnessParams, processes: int = 2, batched: bool = True
 def run_specs(items: Sequence[Mapping[str, Any]], processes: int = 2, batched: bool = True) -> list[dict[str, Any]]:
     """The rows of ``items`` (:func:`specs`' runs, any subset), in their order; see :func:`run_study`."""
     parts = _parts(items) if batched else [[i] for i in range(len(items))]
-    work = [[items[i] for i in part] for part in parts]
-    done = [_run_part(w) for w in work] if processes == 1 else map_in_processes(_run_part, work, processes)
-    rows: list[dict[str, Any]] = [{}] * len(items)
-    for part, part_rows in zip(parts, done, strict=True):
-        for i, row in zip(part, part_rows, strict=True):
-            rows[i] = row
-    return rows
+    return rows_in_parts(items, parts, _run_part, processes)
 
 
 def batchable(spec: Mapping[str, Any]) -> bool:
