@@ -151,12 +151,14 @@ def test_the_pressure_sensors_calibration_is_fitted_and_keeps_friction_true(cali
 
 @pytest.mark.parametrize(("rig", "channel", "expected"), [
     ("hust", "velocity", "calibration.channels: hust predicts ['position', 'p1', 'p2'], not 'velocity'"),
-    ("zju", "position", "calibration.channels: zju cannot fit the calibration of 'position' (it can for: none of"),
+    ("zju", "ps", "calibration.channels: zju predicts ['position', 'velocity', 'pa', 'pb'], not 'ps'"),
+    ("autarep", "waist", "calibration.channels: autarep cannot fit the calibration of 'waist' (it can for: none of"),
     ("sandia", "hub_angle", "sandia cannot fit the calibration of 'hub_angle' (it can for: hub_velocity, accel_"),
 ])
 def test_a_calibration_of_a_channel_the_fit_cannot_calibrate_is_refused(bags, capsys, tmp_path: Path, rig: str,
                                                                          channel: str, expected: str) -> None:
-    """Refused before the bag is read: the zju and sandia cases on a hust bag, before the bag's rig is checked."""
+    """Refused before the bag is read: the zju, autarep and sandia cases on a hust bag, before the bag's rig is
+    checked."""
     config = fast_config(tmp_path, rig, 3, calibrated=(channel,))
     code, err = cli(capsys, bags["fit"], "--rig", rig, "--out", tmp_path / "out", "--config", config)
     assert code == 2 and expected in err, err
